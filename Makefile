@@ -1,0 +1,40 @@
+# Two entry points for a fresh machine with Python 3.11 and make (see README):
+#   make serve   installs the locked runtime and starts the service on http://127.0.0.1:8000
+#   make test    installs the locked runtime + test tools and runs the whole test suite
+PYTHON ?= $(shell command -v python3.11 || command -v python3)
+VENV   ?= .venv
+BIN    := $(VENV)/bin
+HOST   ?= 127.0.0.1
+PORT   ?= 8000
+
+.PHONY: serve test install install-dev lock clean
+
+$(BIN)/python:
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade "pip>=24"
+
+# Exact versions and hashes come from the lock files; the project itself is installed without deps.
+install: $(BIN)/python
+	$(BIN)/pip install --quiet --require-hashes -r requirements.lock
+	$(BIN)/pip install --quiet --no-deps -e .
+
+install-dev: $(BIN)/python
+	$(BIN)/pip install --quiet --require-hashes -r requirements-dev.lock
+	$(BIN)/pip install --quiet --no-deps -e .
+
+serve: install
+	$(BIN)/gaitdyn serve --host $(HOST) --port $(PORT)
+
+test: install-dev
+	$(BIN)/python -m pytest
+
+# Regenerate the hashed locks after changing dependencies in pyproject.toml (needs network to PyPI).
+lock: $(BIN)/python
+	$(BIN)/pip install --quiet "uv>=0.5"
+	$(BIN)/uv pip compile pyproject.toml --python-version 3.11 --python-platform x86_64-manylinux_2_28 \
+		--generate-hashes --no-header -q -o requirements.lock
+	$(BIN)/uv pip compile pyproject.toml --extra test --python-version 3.11 --python-platform x86_64-manylinux_2_28 \
+		--generate-hashes --no-header -q -o requirements-dev.lock
+
+clean:
+	rm -rf $(VENV) .pytest_cache

@@ -1,0 +1,28 @@
+"""``gaitdyn`` command line: ``gaitdyn serve`` starts the HTTP service on its embedded defaults."""
+
+from __future__ import annotations
+
+import argparse
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="gaitdyn", description="gait dynamics service")
+    sub = parser.add_subparsers(dest="command", required=True)
+    serve = sub.add_parser("serve", help="start the HTTP service (defaults from GAITDYN_* environment variables)")
+    serve.add_argument("--host", default=None, help="bind address (default 127.0.0.1)")
+    serve.add_argument("--port", type=int, default=None, help="port (default 8000)")
+    serve.add_argument("--workers", type=int, default=None, help="worker processes (default 1)")
+    args = parser.parse_args(argv)
+
+    if args.command == "serve":
+        import uvicorn
+
+        from .api.settings import get_settings
+        s = get_settings()
+        uvicorn.run("gaitdyn.api:app", host=args.host or s.host, port=args.port or s.port,
+                    workers=args.workers or s.workers, log_level=s.log_level)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,14 @@
+"""Pinocchio loading and checked wrappers: RNEA/ABA/CRBA, bias and gravity, COM kinematics, GRF and its split."""
+
+from .core import (COMState, aba, as_vector, bias_forces, com_kinematics, external_forces, generalized_gravity,
+                   kinetic_energy, mass_matrix, potential_energy, rnea)
+from .grf import GRFSplit, RootWrench, grf_by_cause, grf_centroidal, grf_newton, grf_root_wrench
+from .loading import GaitModel, load_model, load_urdf, model_from_urdf
+from .urdf_check import validate_planar_urdf
+
+__all__ = [
+    "COMState", "aba", "as_vector", "bias_forces", "com_kinematics", "external_forces", "generalized_gravity",
+    "kinetic_energy", "mass_matrix", "potential_energy", "rnea",
+    "GRFSplit", "RootWrench", "grf_by_cause", "grf_centroidal", "grf_newton", "grf_root_wrench",
+    "GaitModel", "load_model", "load_urdf", "model_from_urdf", "validate_planar_urdf",
+]

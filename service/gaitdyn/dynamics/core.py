@@ -1,0 +1,153 @@
+"""Thin, checked wrappers over Pinocchio's rigid-body algorithms.
+
+Equation of motion: M(q) a + h(q, v) = tau + Σ J_iᵀ f_ext,i, with h = C(q, v) v + g(q) the bias forces.
+Each function takes a :class:`~gaitdyn.dynamics.loading.GaitModel` (or a bare ``pin.Model``), validates the size
+and finiteness of its arguments, uses its own ``pin.Data`` unless one is passed (pass one in hot loops), and returns
+fresh arrays (never live views of ``data``), checked finite.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from ..errors import InvalidInput, NumericalFailure
+
+__all__ = ["rnea", "aba", "mass_matrix", "bias_forces", "generalized_gravity", "com_kinematics", "COMState",
+           "external_forces", "kinetic_energy", "potential_energy", "as_vector"]
+
+
+def _model(m) -> pin.Model:
+    return m if isinstance(m, pin.Model) else m.model
+
+
+def as_vector(x, n: int, name: str) -> np.ndarray:
+    """``x`` as a float64 vector of length ``n`` (a copy), or InvalidInput naming ``name``."""
+    try:
+        arr = np.array(x, dtype=np.float64).reshape(-1)
+    except (TypeError, ValueError):
+        raise InvalidInput(name, "must be a sequence of numbers") from None
+    if arr.shape != (n,):
+        raise InvalidInput(name, f"must have {n} entries, got {arr.size}")
+    if not np.all(np.isfinite(arr)):
+        raise InvalidInput(name, "must be finite (no NaN or infinity)")
+    return arr
+
+
+def _finite(x: np.ndarray, op: str) -> np.ndarray:
+    if not np.all(np.isfinite(x)):
+        raise NumericalFailure(op, "non-finite result (degenerate inertia or singular mass matrix?)")
+    return x
+
+
+def _qva(model: pin.Model, q, v=None, a=None):
+    out = [as_vector(q, model.nq, "q")]
+    if v is not None:
+        out.append(as_vector(v, model.nv, "v"))
+    if a is not None:
+        out.append(as_vector(a, model.nv, "a"))
+    return out
+
+
+def external_forces(m, data: pin.Data, q, forces_W: Mapping[str, tuple]) -> pin.StdVec_Force:
+    """External forces for ``rnea``: ``{joint_name: (f_W, p_W)}`` with a planar force f_W = (fx, fy) [N] acting at
+    the world point p_W = (x, y) [m] on the body of that joint. Returned in each joint's LOCAL frame (Pinocchio's
+    convention for ``fext``). Calls ``forwardKinematics`` on ``data``."""
+    model = _model(m)
+    (q,) = _qva(model, q)
+    pin.forwardKinematics(model, data, q)
+    fext = pin.StdVec_Force()
+    for _ in range(model.njoints):
+        fext.append(pin.Force.Zero())
+    for name, (f, p) in forces_W.items():
+        if not model.existJointName(name):
+            raise InvalidInput("fext", f"unknown joint {name!r}")
+        f2, p2 = as_vector(f, 2, f"fext[{name}].force"), as_vector(p, 2, f"fext[{name}].point")
+        lin = np.array([f2[0], f2[1], 0.0])
+        ang = np.cross(np.array([p2[0], p2[1], 0.0]), lin)          # moment about the world origin
+        jid = model.getJointId(name)
+        fext[jid] = fext[jid] + data.oMi[jid].actInv(pin.Force(lin, ang))
+    return fext
+
+
+def rnea(m, q, v, a, fext: pin.StdVec_Force | None = None, data: pin.Data | None = None) -> np.ndarray:
+    """Inverse dynamics: tau = M(q) a + h(q, v) − Σ J_iᵀ f_ext,i  (Featherstone's RNEA)."""
+    model = _model(m)
+    q, v, a = _qva(model, q, v, a)
+    data = data or model.createData()
+    tau = pin.rnea(model, data, q, v, a) if fext is None else pin.rnea(model, data, q, v, a, fext)
+    return _finite(np.array(tau), "rnea")
+
+
+def aba(m, q, v, tau, data: pin.Data | None = None) -> np.ndarray:
+    """Forward dynamics: a = M(q)⁻¹ (tau − h(q, v))  (Featherstone's articulated-body algorithm)."""
+    model = _model(m)
+    q, v = _qva(model, q, v)
+    tau = as_vector(tau, model.nv, "tau")
+    data = data or model.createData()
+    return _finite(np.array(pin.aba(model, data, q, v, tau)), "aba")
+
+
+def mass_matrix(m, q, data: pin.Data | None = None) -> np.ndarray:
+    """Joint-space inertia M(q) (CRBA), symmetrised: Pinocchio fills only the upper triangle."""
+    model = _model(m)
+    (q,) = _qva(model, q)
+    data = data or model.createData()
+    M = np.array(pin.crba(model, data, q))
+    M = np.triu(M) + np.triu(M, 1).T
+    return _finite(M, "crba")
+
+
+def bias_forces(m, q, v, data: pin.Data | None = None) -> np.ndarray:
+    """h(q, v) = C(q, v) v + g(q) (Pinocchio ``nonLinearEffects``)."""
+    model = _model(m)
+    q, v = _qva(model, q, v)
+    data = data or model.createData()
+    return _finite(np.array(pin.nonLinearEffects(model, data, q, v)), "nonLinearEffects")
+
+
+def generalized_gravity(m, q, data: pin.Data | None = None) -> np.ndarray:
+    """g(q), the generalised gravity torque (``computeGeneralizedGravity``)."""
+    model = _model(m)
+    (q,) = _qva(model, q)
+    data = data or model.createData()
+    return _finite(np.array(pin.computeGeneralizedGravity(model, data, q)), "computeGeneralizedGravity")
+
+
+@dataclass(frozen=True)
+class COMState:
+    """Whole-body centre of mass in the world frame [m, m/s, m/s²] (3-vectors; z is zero for planar motion)."""
+
+    p: np.ndarray
+    v: np.ndarray
+    a: np.ndarray
+    mass_kg: float
+
+
+def com_kinematics(m, q, v=None, a=None, data: pin.Data | None = None) -> COMState:
+    """Position, velocity and acceleration of the whole-body COM (``pin.centerOfMass``); v, a default to zero."""
+    model = _model(m)
+    q, v, a = _qva(model, q, np.zeros(model.nv) if v is None else v, np.zeros(model.nv) if a is None else a)
+    data = data or model.createData()
+    pin.centerOfMass(model, data, q, v, a)
+    st = COMState(np.array(data.com[0]), np.array(data.vcom[0]), np.array(data.acom[0]), float(data.mass[0]))
+    _finite(np.concatenate([st.p, st.v, st.a]), "centerOfMass")
+    return st
+
+
+def kinetic_energy(m, q, v, data: pin.Data | None = None) -> float:
+    model = _model(m)
+    q, v = _qva(model, q, v)
+    data = data or model.createData()
+    return float(pin.computeKineticEnergy(model, data, q, v))
+
+
+def potential_energy(m, q, data: pin.Data | None = None) -> float:
+    """Gravitational potential energy relative to the world origin (m g y_com for gravity along −y)."""
+    model = _model(m)
+    (q,) = _qva(model, q)
+    data = data or model.createData()
+    return float(pin.computePotentialEnergy(model, data, q))

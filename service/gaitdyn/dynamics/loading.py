@@ -1,0 +1,127 @@
+"""Loading gait models into Pinocchio: built-in models (cached per parameter set) and callers' planar URDFs.
+
+Every model is loaded from a string with ``pin.buildModelFromXML`` and gets gravity along −y (Pinocchio's default
+is −z). The cached ``pin.Model`` objects are shared and must be treated as read-only; every computation creates
+its own ``pin.Data`` (see :meth:`GaitModel.data`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import lru_cache
+
+import numpy as np
+import pinocchio as pin
+
+from ..body import BodyModel, Subject, body_to_urdf, build_body
+from ..body.anthropometry import G_SI
+from ..errors import InvalidModel
+from .urdf_check import validate_planar_urdf
+
+__all__ = ["GaitModel", "load_model", "load_urdf", "model_from_urdf"]
+
+
+@dataclass(frozen=True, eq=False)
+class GaitModel:
+    """A Pinocchio model with the names the rest of gaitdyn needs.
+
+    ``joint_names`` are the hinge names in q order (the planar root, if any, excluded); ``q_offset`` is where they
+    start in q (3 for ``biped7_floating``: x, y of the base and the trunk angle take q[0:4] as x, y, cos, sin; v[0:3]).
+    ``root_joint_id`` is the Pinocchio id of the joint attached to the world (the contact pin of a fixed-base
+    model, the planar base of a floating one).
+    """
+
+    name: str
+    model: pin.Model
+    urdf: str
+    body: BodyModel | None = None
+    floating_base: bool = False
+    joint_names: tuple[str, ...] = field(default=())
+
+    @property
+    def nq(self) -> int:
+        return self.model.nq
+
+    @property
+    def nv(self) -> int:
+        return self.model.nv
+
+    @property
+    def gravity_m_s2(self) -> float:
+        return float(-self.model.gravity.linear[1])
+
+    @property
+    def total_mass_kg(self) -> float:
+        return float(sum(self.model.inertias[i].mass for i in range(1, self.model.njoints)))
+
+    @property
+    def root_joint_id(self) -> int:
+        return 1
+
+    def data(self) -> pin.Data:
+        """A fresh ``pin.Data``: one per computation (never share one across requests or threads)."""
+        return self.model.createData()
+
+    def joint_id(self, name: str) -> int:
+        if not self.model.existJointName(name):
+            raise KeyError(name)
+        return int(self.model.getJointId(name))
+
+    def v_index(self, joint: str) -> int:
+        return int(self.model.joints[self.joint_id(joint)].idx_v)
+
+    def q_index(self, joint: str) -> int:
+        return int(self.model.joints[self.joint_id(joint)].idx_q)
+
+    def neutral(self) -> np.ndarray:
+        return pin.neutral(self.model)
+
+
+def model_from_urdf(xml: str, *, gravity_m_s2: float = G_SI, floating_base: bool = False) -> pin.Model:
+    """Build a Pinocchio model from URDF text with gravity −``gravity_m_s2`` ŷ (planar floating root optional)."""
+    try:
+        model = (pin.buildModelFromXML(xml, pin.JointModelPlanar()) if floating_base
+                 else pin.buildModelFromXML(xml))
+    except (RuntimeError, ValueError) as exc:           # urdfdom / Pinocchio parse errors
+        raise InvalidModel("urdf", f"Pinocchio could not build the model: {str(exc).splitlines()[0][:200]}") from None
+    model.gravity = pin.Motion(np.array([0.0, -gravity_m_s2, 0.0, 0.0, 0.0, 0.0]))
+    return model
+
+
+def _hinges(model: pin.Model, skip_root: bool) -> tuple[str, ...]:
+    names = [model.names[i] for i in range(1, model.njoints)]
+    return tuple(names[1:] if skip_root else names)
+
+
+def load_model(name: str, subject: Subject | None = None) -> GaitModel:
+    """The built-in model ``name`` (``ip``, ``hat``, ``biped7``, ``biped7_floating``) for ``subject``, cached
+    per (name, subject): equal subjects share one read-only ``pin.Model``."""
+    return _load_model(name, Subject() if subject is None else subject)
+
+
+@lru_cache(maxsize=128)
+def _load_model(name: str, subject: Subject) -> GaitModel:
+    body = build_body(name, subject)
+    xml = body_to_urdf(body)
+    model = model_from_urdf(xml, gravity_m_s2=body.gravity_m_s2, floating_base=body.floating_base)
+    hinges = _hinges(model, body.floating_base)
+    # Pinocchio orders sibling branches itself (urdfdom keeps child links sorted by name, so the left leg of
+    # biped7_floating comes first); q follows Pinocchio's order, which GaitModel.joint_names reports.
+    if sorted(hinges) != sorted(body.joint_names):
+        raise AssertionError(f"generated joints {body.joint_names} != loaded {hinges}")
+    return GaitModel(name, model, xml, body, body.floating_base, hinges)
+
+
+def load_urdf(xml: str, *, gravity_m_s2: float = G_SI) -> GaitModel:
+    """A caller's planar URDF, validated (:func:`~gaitdyn.dynamics.urdf_check.validate_planar_urdf`) then loaded.
+
+    The root link is welded to the world; the first hinge is the contact pin through which the GRF acts.
+    """
+    validate_planar_urdf(xml)
+    model = model_from_urdf(xml, gravity_m_s2=gravity_m_s2)
+    for i in range(1, model.njoints):
+        if model.joints[i].nq != 1:
+            raise InvalidModel(f"joint[{model.names[i]}]", "only one-coordinate hinges are accepted")
+    if model.parents[1] != 0 or sum(1 for i in range(1, model.njoints) if model.parents[i] == 0) != 1:
+        raise InvalidModel("robot", "exactly one hinge must attach the model to its root link (the contact pin)")
+    return GaitModel("urdf", model, xml, None, False, _hinges(model, False))
