@@ -173,3 +173,15 @@ def test_generated_urdf_round_trips_through_pinocchio_frames():
     assert {"right_instep", "left_instep", "trunk", "right_foot"} <= names
     assert pin.JointModelPlanar().shortname() == gm.model.joints[1].shortname()
     assert body_to_urdf(build_body("ip")) == load_model("ip").urdf
+
+
+def test_massless_link_accepted_but_massless_hinge_rejected():
+    ok = GOOD.format(extra='<link name="tip"><inertial><mass value="0"/><inertia ixx="0" iyy="0" izz="0"/></inertial>'
+                           '</link><joint name="t" type="fixed"><parent link="leg"/><child link="tip"/>'
+                           '<origin xyz="0 1 0"/></joint>')
+    assert load_urdf(ok).total_mass_kg == 10.0
+    e = _bad(extra='<link name="tip"><inertial><mass value="0"/><inertia ixx="0" iyy="0" izz="0"/></inertial></link>'
+                   '<joint name="t" type="revolute"><parent link="leg"/><child link="tip"/><origin xyz="0 1 0"/>'
+                   '<axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>')
+    assert e.element == "robot" and "singular" in e.reason
+    assert _bad(replace=('<mass value="10"/>', '<mass value="0"/>')).element == "link[leg]/inertial/inertia"

@@ -4,6 +4,7 @@
     ├── InvalidBody                 a non-physical or unknown body parameter (segment, field, value, allowed)
     ├── InvalidModel                a URDF or model description we cannot accept (element, reason)
     ├── InvalidInput                a wrong array size or non-finite value passed to the dynamics core
+    ├── InfeasibleGait              a walking set-up the model cannot perform (parameter, value, feasible range)
     └── NumericalFailure            a finite input gave a non-finite result (degenerate inertia, singular M)
 
 The service maps each class to an RFC 9457 problem (422) naming the same fields; nothing here imports fastapi.
@@ -13,7 +14,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-__all__ = ["GaitdynError", "InvalidBody", "InvalidModel", "InvalidInput", "NumericalFailure"]
+__all__ = ["GaitdynError", "InvalidBody", "InvalidModel", "InvalidInput", "InfeasibleGait", "NumericalFailure"]
 
 
 class GaitdynError(Exception):
@@ -87,3 +88,22 @@ class NumericalFailure(GaitdynError):
 
     def to_dict(self) -> dict:
         return {"type": "NumericalFailure", "operation": self.operation, "reason": self.reason, "detail": str(self)}
+
+
+@dataclass
+class InfeasibleGait(GaitdynError):
+    """The model cannot walk as asked: ``parameter`` (e.g. ``step_length_m``) with ``value`` is outside
+    ``feasible_range`` (a human-readable range, with units), for ``reason``."""
+
+    parameter: str
+    value: object
+    reason: str
+    feasible_range: str = ""
+
+    def __str__(self) -> str:
+        rng = f"; feasible: {self.feasible_range}" if self.feasible_range else ""
+        return f"{self.parameter} = {self.value!r}: {self.reason}{rng}"
+
+    def to_dict(self) -> dict:
+        return {"type": "InfeasibleGait", "parameter": self.parameter, "value": self.value, "reason": self.reason,
+                "feasible_range": self.feasible_range, "detail": str(self)}

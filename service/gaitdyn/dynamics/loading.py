@@ -124,4 +124,8 @@ def load_urdf(xml: str, *, gravity_m_s2: float = G_SI) -> GaitModel:
             raise InvalidModel(f"joint[{model.names[i]}]", "only one-coordinate hinges are accepted")
     if model.parents[1] != 0 or sum(1 for i in range(1, model.njoints) if model.parents[i] == 0) != 1:
         raise InvalidModel("robot", "exactly one hinge must attach the model to its root link (the contact pin)")
+    M = pin.crba(model, model.createData(), pin.neutral(model))
+    M = np.triu(M) + np.triu(M, 1).T
+    if not np.all(np.isfinite(M)) or np.linalg.eigvalsh(M)[0] <= 1e-12 * max(1.0, float(np.max(np.abs(M)))):
+        raise InvalidModel("robot", "the mass matrix is singular: some hinge moves no mass or inertia")
     return GaitModel("urdf", model, xml, None, False, _hinges(model, False))

@@ -3,7 +3,8 @@
 The text is parsed with ``defusedxml`` (no DTDs, no entity expansion, no external references: a URDF needs none).
 Accepted: a connected tree with one root link; ``revolute`` hinges about z (axis ``0 0 1`` or ``0 0 -1``) with a
 ``<limit>``, or ``fixed`` joints; joint origins in the xy plane with rotations about z only; inertials with a
-positive mass and a physically valid inertia (positive principal moments, triangle inequalities). Geometry
+non-negative mass and a physically valid inertia (positive principal moments, triangle inequalities;
+massless links have zero inertia). After loading, every hinge must move some inertia (M(q) positive-definite). Geometry
 (visual/collision meshes) is ignored: it is never loaded, so no file is ever opened.
 """
 
@@ -76,8 +77,8 @@ def validate_planar_urdf(xml: str) -> dict:
         if mass_el is None:
             raise InvalidModel(where, "missing <mass>")
         (mass,) = _floats(mass_el.get("value"), 1, where + "/mass", "")
-        if mass <= 0:
-            raise InvalidModel(where + "/mass", f"mass must be positive, got {mass}")
+        if mass < 0:
+            raise InvalidModel(where + "/mass", f"mass must not be negative, got {mass}")
         origin = inertial.find("origin")
         if origin is not None:
             _floats(origin.get("xyz"), 3, where + "/origin", "0 0 0")
@@ -100,7 +101,9 @@ def validate_planar_urdf(xml: str) -> dict:
         if ev[0] < -1e-12 * scale or (ev[0] + ev[1] < ev[2] - 1e-9 * scale):
             raise InvalidModel(where + "/inertia", "not a physical inertia (principal moments must be non-negative "
                                                    "and satisfy the triangle inequality)")
-        if I[2, 2] <= 0:
+        if mass == 0 and np.any(I != 0):
+            raise InvalidModel(where + "/inertia", "a massless link must have zero inertia")
+        if mass > 0 and I[2, 2] <= 0:
             raise InvalidModel(where + "/inertia", "izz must be positive: a body with no sagittal inertia makes "
                                                    "the forward dynamics singular")
 
