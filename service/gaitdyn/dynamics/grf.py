@@ -25,10 +25,9 @@ from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
-from scipy.linalg import cho_factor, cho_solve
 
 from ..errors import InvalidInput
-from .core import _finite, _model, _qva, as_vector, mass_matrix
+from .core import _finite, _model, _qva, as_vector
 
 __all__ = ["grf_newton", "grf_centroidal", "grf_root_wrench", "GRFSplit", "grf_by_cause", "RootWrench"]
 
@@ -110,27 +109,26 @@ def grf_by_cause(m, q, v, tau, data: pin.Data | None = None) -> GRFSplit:
         raise InvalidInput("model", "the split needs a model rooted at its stance contact by a hinge")
     q, v = _qva(model, q, v)
     tau = as_vector(tau, model.nv, "tau")
-    data = data or model.createData()
-    M = mass_matrix(model, q, data)
-    g = np.array(pin.computeGeneralizedGravity(model, data, q))
-    h = np.array(pin.nonLinearEffects(model, data, q, v))
-    c = h - g                                              # C(q, v) v
+    out = split_unchecked(model, data or model.createData(), q, v, tau)
+    _finite(np.concatenate([out.total, out.gravity, out.velocity, *out.joints.values()]), "grf_by_cause")
+    return out
+
+
+def split_unchecked(model: pin.Model, data: pin.Data, q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> GRFSplit:
+    """:func:`grf_by_cause` without argument checks, for loops that validated their inputs once."""
+    M = pin.crba(model, data, q)
+    M = np.triu(M) + np.triu(M, 1).T
+    g = pin.computeGeneralizedGravity(model, data, q)
+    c = pin.nonLinearEffects(model, data, q, v) - g        # C(q, v) v
     J = np.array(pin.jacobianCenterOfMass(model, data, q)).reshape(3, model.nv)[:2]   # (3,) when nv = 1
     pin.centerOfMass(model, data, q, v, np.zeros(model.nv))
     jdot_v = np.array(data.acom[0][:2])                     # J̇_com v (a = 0)
     mass = float(data.mass[0])
-    chol = cho_factor(M)
-    a_g = cho_solve(chol, -g)
-    a_v = cho_solve(chol, -c)
-    Minv = cho_solve(chol, np.eye(model.nv))
-    gravity = mass * (J @ a_g) - mass * _gvec(model)
-    velocity = mass * (J @ a_v + jdot_v)
-    joints = {}
-    for i in range(1, model.njoints):
-        iv = model.joints[i].idx_v
-        joints[model.names[i]] = mass * (J @ (Minv[:, iv] * tau[iv]))
+    Minv = np.linalg.inv(M)                                 # nv is small (≤ 10): explicit inverse is cheapest
+    a_g, a_v = Minv @ -g, Minv @ -c
+    mg = mass * _gvec(model)
+    JM = mass * (J @ Minv)                                  # (2, nv): column j is the GRF per unit τ_j
+    joints = {model.names[i]: JM[:, model.joints[i].idx_v] * tau[model.joints[i].idx_v]
+              for i in range(1, model.njoints)}
     a = a_g + a_v + Minv @ tau
-    total = mass * (J @ a + jdot_v) - mass * _gvec(model)
-    out = GRFSplit(total, gravity, velocity, joints, a)
-    _finite(np.concatenate([total, gravity, velocity, *joints.values()]), "grf_by_cause")
-    return out
+    return GRFSplit(mass * (J @ a + jdot_v) - mg, mass * (J @ a_g) - mg, mass * (J @ a_v + jdot_v), joints, a)

@@ -1,0 +1,80 @@
+"""Reduced one-degree-of-freedom stance dynamics of the IP and HAT models, evaluated through Pinocchio.
+
+McGrath et al. (2015): the IP obeys (m d_t² + I) θ̈ = m g d_t sin θ (Eq 6–7). The HAT obeys the 2×2 system of
+Eq 23 with the hip moment M chosen at every instant so that the HAT's angular acceleration is zero; the HAT starts
+upright at rest, so it stays upright (θ2 ≡ 0) and the system has one degree of freedom θ = θ1.
+
+In Pinocchio coordinates (q = [θ1, θ2 − θ1], hinges about +z) the HAT state is q = θ d, v = ω d, a = α d with
+d = (1, −1). The hip torque τ_hip (= −M, see ``gaitdyn.body.models``) solves, with CRBA M(q) and bias h(q, v),
+
+    M(q) d α − e_hip τ_hip = −h(q, v)        (two equations, unknowns α and τ_hip; the pivot is passive)
+
+and the acceleration used by the integrators is then ABA(q, v, [0, τ_hip]) (forward dynamics through Pinocchio;
+it equals α d to round-off). For the IP, α = ABA(q, v, 0).
+
+The second-order Taylor integrator also needs the jerk j = dα/dt. With g(θ, ω, α) = RNEA(θ d, ω d, α d)[pivot] ≡ 0
+(the pivot carries no torque), j = −(g_θ ω + g_ω α)/g_α, with the partial derivatives from
+``pin.computeRNEADerivatives`` (g_α is M(q)[pivot] · d).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+
+from ..dynamics import GaitModel
+
+__all__ = ["StanceDynamics"]
+
+
+class StanceDynamics:
+    """α(θ, ω), the hip moment and the jerk for an ``ip`` or ``hat`` GaitModel; counts Pinocchio ABA calls."""
+
+    def __init__(self, gm: GaitModel):
+        if gm.name not in ("ip", "hat"):
+            raise ValueError("stance dynamics are defined for the ip and hat models")
+        self.gm = gm
+        self.model = gm.model
+        self.data = gm.data()                        # private to this simulation
+        self.hat = gm.name == "hat"
+        self.d = np.array([1.0, -1.0]) if self.hat else np.array([1.0])
+        self._tau = np.zeros(gm.nv)
+        self.aba_calls = 0
+
+    def q(self, theta: float) -> np.ndarray:
+        return theta * self.d
+
+    def v(self, omega: float) -> np.ndarray:
+        return omega * self.d
+
+    def hip_torque(self, theta: float, omega: float) -> float:
+        """Pinocchio hip joint torque τ_hip keeping the HAT upright (CRBA + bias); 0 for the IP."""
+        if not self.hat:
+            return 0.0
+        q, v = theta * self.d, omega * self.d
+        M = pin.crba(self.model, self.data, q)
+        M[1, 0] = M[0, 1]                            # crba fills the upper triangle
+        h = pin.nonLinearEffects(self.model, self.data, q, v)
+        Md = M @ self.d
+        # rows: pivot  Md0 α = −h0 ;  hip  Md1 α − τ = −h1
+        alpha = -h[0] / Md[0]
+        return float(Md[1] * alpha + h[1])
+
+    def accel(self, theta: float, omega: float) -> tuple[float, float]:
+        """(α = θ̈1 [rad/s²], τ_hip [N·m]) at (θ, ω); α through Pinocchio ABA."""
+        tau_hip = self.hip_torque(theta, omega)
+        if self.hat:
+            self._tau[1] = tau_hip
+        a = pin.aba(self.model, self.data, theta * self.d, omega * self.d, self._tau)
+        self.aba_calls += 1
+        return float(a[0]), tau_hip
+
+    def alpha(self, theta: float, omega: float) -> float:
+        return self.accel(theta, omega)[0]
+
+    def jerk(self, theta: float, omega: float, alpha: float) -> float:
+        """dα/dt from the RNEA derivatives (module docstring)."""
+        d = self.d
+        dq, dv, da = pin.computeRNEADerivatives(self.model, self.data, theta * d, omega * d, alpha * d)
+        g_th, g_om, g_al = dq[0] @ d, dv[0] @ d, (np.triu(da) + np.triu(da, 1).T)[0] @ d
+        return float(-(g_th * omega + g_om * alpha) / g_al)

@@ -1,0 +1,119 @@
+"""Integrators for the reduced stance dynamics θ̈ = α(θ, θ̇), run until the arc reaches θ_end.
+
+``taylor2``  the paper's Taylor expansion (McGrath et al. 2015, Appendix: "Using a Taylor expansion to perform a
+             numerical integration ... over 0.001 s intervals"), taken to second order in both θ and θ̇:
+             θ ← θ + θ̇ h + ½ α h², θ̇ ← θ̇ + α h + ½ j h², j = dα/dt (exact, from RNEA derivatives). The paper
+             does not print its expansion; second order is our reading (global error O(h²), tested).
+``rk4``      classical fixed-step Runge–Kutta (global error O(h⁴)).
+``dop853``   scipy's adaptive 8(5,3) Dormand–Prince with dense output and a terminal event at θ = θ_end
+             (rtol 1e-12): the default.
+
+Fixed-step results are made continuous with cubic Hermite interpolation (θ with θ̇, θ̇ with θ̈), which is also
+how the arc's end is located inside the last step. A pendulum that turns back before θ_end (θ̇ changes sign)
+or runs past ``t_max`` returns ``reached = False``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+from scipy.integrate import solve_ivp
+from scipy.interpolate import CubicHermiteSpline
+from scipy.optimize import brentq
+
+from .dynamics import StanceDynamics
+
+__all__ = ["Arc", "integrate_arc", "METHODS", "DEFAULT_DT_S"]
+
+METHODS = ("taylor2", "rk4", "dop853")
+DEFAULT_DT_S = {"taylor2": 1e-3, "rk4": 1e-3, "dop853": None}
+DOP853_RTOL = 1e-12
+DOP853_ATOL = 1e-13
+
+
+@dataclass
+class Arc:
+    """An integrated arc: ``reached`` θ_end at ``t_end``; ``state(t)`` → (θ, θ̇) arrays (dense, 0 ≤ t ≤ t_end)."""
+
+    reached: bool
+    t_end: float
+    state: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]] | None
+    steps: int
+    message: str
+
+
+def _hermite_arc(t, th, om, al, theta_end, reached, message) -> Arc:
+    t, th, om, al = map(np.asarray, (t, th, om, al))
+    steps = len(t) - 1
+    if not reached:
+        return Arc(False, float(t[-1]), None, steps, message)
+    # Locate θ = θ_end inside the last step on the Hermite cubic of θ.
+    sp_last = CubicHermiteSpline(t[-2:], th[-2:], om[-2:])
+    t_end = brentq(lambda s: float(sp_last(s)) - theta_end, t[-2], t[-1], xtol=1e-15, rtol=1e-15)
+    sth, som = CubicHermiteSpline(t, th, om), CubicHermiteSpline(t, om, al)
+    return Arc(True, float(t_end), lambda s: (sth(s), som(s)), steps, message)
+
+
+def _fixed_step(sd: StanceDynamics, theta0, omega0, theta_end, h, t_max, method) -> Arc:
+    n_max = int(np.ceil(t_max / h)) + 1
+    t, th, om = 0.0, theta0, omega0
+    al = sd.alpha(th, om)
+    T, TH, OM, AL = [t], [th], [om], [al]
+    f = sd.alpha
+    for _ in range(n_max):
+        if method == "taylor2":
+            j = sd.jerk(th, om, al)
+            th, om = th + om * h + 0.5 * al * h * h, om + al * h + 0.5 * j * h * h
+        else:
+            k1t, k1o = om, al
+            k2t, k2o = om + 0.5 * h * k1o, f(th + 0.5 * h * k1t, om + 0.5 * h * k1o)
+            k3t, k3o = om + 0.5 * h * k2o, f(th + 0.5 * h * k2t, om + 0.5 * h * k2o)
+            k4t, k4o = om + h * k3o, f(th + h * k3t, om + h * k3o)
+            th = th + h / 6 * (k1t + 2 * k2t + 2 * k3t + k4t)
+            om = om + h / 6 * (k1o + 2 * k2o + 2 * k3o + k4o)
+        t += h
+        al = f(th, om)
+        T.append(t), TH.append(th), OM.append(om), AL.append(al)
+        if th <= theta_end:
+            return _hermite_arc(T, TH, OM, AL, theta_end, True, f"reached the final angle ({method}, dt = {h:g} s)")
+        if om >= 0.0:
+            return _hermite_arc(T, TH, OM, AL, theta_end, False, "the pendulum turned back before the final angle")
+    return _hermite_arc(T, TH, OM, AL, theta_end, False, f"did not reach the final angle within {t_max:g} s")
+
+
+def _dop853(sd: StanceDynamics, theta0, omega0, theta_end, t_max) -> Arc:
+    def rhs(_t, y):
+        return (y[1], sd.alpha(y[0], y[1]))
+
+    def cross(_t, y):
+        return y[0] - theta_end
+    cross.terminal, cross.direction = True, -1
+
+    def turn(_t, y):
+        return y[1]
+    turn.terminal, turn.direction = True, 1
+
+    sol = solve_ivp(rhs, (0.0, t_max), (theta0, omega0), method="DOP853", rtol=DOP853_RTOL, atol=DOP853_ATOL,
+                    events=(cross, turn), dense_output=True)
+    steps = len(sol.t) - 1
+    if sol.status == 1 and len(sol.t_events[0]):
+        dense = sol.sol
+        return Arc(True, float(sol.t_events[0][0]), lambda s: tuple(dense(s)), steps,
+                   "reached the final angle (dop853, rtol 1e-12)")
+    if sol.status == 1:
+        return Arc(False, float(sol.t[-1]), None, steps, "the pendulum turned back before the final angle")
+    if sol.status == 0:
+        return Arc(False, float(sol.t[-1]), None, steps, f"did not reach the final angle within {t_max:g} s")
+    return Arc(False, float(sol.t[-1]), None, steps, f"integration failed: {sol.message}")
+
+
+def integrate_arc(sd: StanceDynamics, theta0: float, omega0: float, theta_end: float, *, method: str = "dop853",
+                  dt_s: float | None = None, t_max: float = 10.0) -> Arc:
+    """Integrate from (θ0, θ̇0 < 0) until θ = θ_end (< θ0); see the module docstring for the methods."""
+    if method == "dop853":
+        return _dop853(sd, theta0, omega0, theta_end, t_max)
+    if method in ("taylor2", "rk4"):
+        return _fixed_step(sd, theta0, omega0, theta_end, dt_s or DEFAULT_DT_S[method], t_max, method)
+    raise ValueError(f"unknown integrator {method!r}")

@@ -1,0 +1,118 @@
+"""Set-up of one stance step (McGrath et al. 2015, Method): initial angle from the step length, an arc symmetric
+about vertical, and the initial angular velocity that makes the arc last the step time 60/cadence.
+
+Initial angle: 2 l sin θ0 = step length (l = pivot-to-hip distance), final angle −θ0.
+
+Initial velocity, in two stages:
+
+1. Estimate, exactly for this model: α(θ, ω) is affine in ω² for both models (M(q) a + C(q, v) v + g(q) = τ with
+   v = ω d, and the hip moment of the HAT is linear in the same terms), α = A(θ) + B(θ) ω², with A and B from
+   Pinocchio ABA at ω = 0 and ω = 1. Then u = ω²/2 obeys the *linear* ODE du/dθ = A + 2 B u, so
+   u(θ) = P(θ) + Q(θ) u0 (P, Q integrated once over θ), the pendulum passes vertical iff u > 0 on the arc, and the
+   arc time is T(u0) = ∫ dθ / √(2 u(θ)) (Gauss–Legendre quadrature).
+2. Polish with the chosen integrator: a bracketed root-finder (``scipy.optimize.brentq``) on
+   T_integrator(θ̇0) − 60/cadence, in a small bracket around the estimate (widened if needed), so the simulated
+   arc itself ends at −θ0 at the step time, whatever the integrator's own error.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.integrate import solve_ivp
+from scipy.optimize import brentq
+
+from ..errors import InfeasibleGait
+from .dynamics import StanceDynamics
+from .integrators import Arc, integrate_arc
+
+__all__ = ["initial_angle", "ArcProfile", "arc_profile", "shoot"]
+
+_GL_X, _GL_W = np.polynomial.legendre.leggauss(64)
+
+
+def initial_angle(step_length_m: float, leg_length_m: float) -> float:
+    """θ0 = asin(step length / 2 l); InfeasibleGait unless 0 < step length < 2 l."""
+    if not 0.0 < step_length_m < 2.0 * leg_length_m:
+        raise InfeasibleGait("gait.step_length_m", step_length_m,
+                             "a rigid leg of this length cannot span the step (2 l sin θ0 = step length)",
+                             f"0 to {2 * leg_length_m:.4g} m (twice the pivot-to-hip distance {leg_length_m:.4g} m)")
+    return math.asin(step_length_m / (2.0 * leg_length_m))
+
+
+@dataclass
+class ArcProfile:
+    """u(θ) = P(θ) + Q(θ) u0 with u = θ̇²/2 over θ0 ≥ θ ≥ −θ0 (stage 1 of the shooting)."""
+
+    theta0: float
+    P: object            # dense solution θ → (P, Q)
+    u_critical: float    # smallest u0 for which the pendulum passes vertical and reaches −θ0
+
+    def u(self, theta, u0):
+        P, Q = self.P(theta)
+        return P + Q * u0
+
+    def arc_time(self, u0: float) -> float:
+        th = self.theta0 * _GL_X
+        P, Q = self.P(th)
+        u = P + Q * u0
+        if np.any(u <= 0):
+            return math.inf
+        return float(self.theta0 * np.sum(_GL_W / np.sqrt(2.0 * u)))
+
+
+def arc_profile(sd: StanceDynamics, theta0: float) -> ArcProfile:
+    def ab(th):
+        a0 = sd.alpha(th, 0.0)
+        return a0, sd.alpha(th, 1.0) - a0
+
+    def rhs(th, y):
+        a, b = ab(th)
+        return (a + 2 * b * y[0], 2 * b * y[1])
+
+    sol = solve_ivp(rhs, (theta0, -theta0), (0.0, 1.0), method="DOP853", rtol=1e-11, atol=1e-13, dense_output=True)
+    grid = np.linspace(theta0, -theta0, 401)
+    P, Q = sol.sol(grid)
+    u_crit = float(np.max(-P / Q))
+    return ArcProfile(theta0, sol.sol, max(u_crit, 0.0))
+
+
+def _estimate(profile: ArcProfile, step_time_s: float) -> float:
+    """u0 with T(u0) = step time (T decreases from ∞ at u_critical to 0); returns θ̇0 < 0."""
+    lo = profile.u_critical * (1 + 1e-12) + 1e-12
+    hi = max(2 * lo, 1.0)
+    while profile.arc_time(hi) > step_time_s:
+        hi *= 4
+    u0 = brentq(lambda u: profile.arc_time(u) - step_time_s, lo, hi, xtol=1e-15, rtol=1e-14)
+    return -math.sqrt(2 * u0)
+
+
+def shoot(sd: StanceDynamics, theta0: float, step_time_s: float, method: str, dt_s: float | None
+          ) -> tuple[float, Arc, int]:
+    """θ̇0 such that the arc from θ0 to −θ0 takes ``step_time_s`` with ``method``; returns (θ̇0, arc, integrations)."""
+    profile = arc_profile(sd, theta0)
+    w_est = _estimate(profile, step_time_s)
+    arcs: dict[float, Arc] = {}
+
+    def f(w):                              # memoised: brentq re-evaluates the bracket ends
+        arc = arcs.get(w)
+        if arc is None:
+            arcs[w] = arc = integrate_arc(sd, theta0, w, -theta0, method=method, dt_s=dt_s, t_max=4 * step_time_s)
+        return (arc.t_end if arc.reached else 4 * step_time_s) - step_time_s
+
+    # The stage-1 estimate is exact up to quadrature and θ-ODE tolerances (~1e-12) for dop853; fixed-step
+    # integrators differ from it by their own O(dt²)/O(dt⁴) error, so their bracket starts wider.
+    delta = 1e-9 if method == "dop853" else 1e-4
+    for _ in range(10):
+        a, b = w_est * (1 - delta), w_est * (1 + delta)         # |b| > |a|: faster start, shorter arc
+        if f(a) >= 0 >= f(b):
+            break
+        delta *= 10
+    else:
+        raise InfeasibleGait("gait.cadence_steps_per_min", 60 / step_time_s,
+                             f"no initial velocity meets the step time with the {method} integrator", "")
+    w0 = brentq(f, a, b, xtol=1e-14, rtol=1e-13)
+    arc = arcs.get(w0) or integrate_arc(sd, theta0, w0, -theta0, method=method, dt_s=dt_s, t_max=4 * step_time_s)
+    return w0, arc, len(arcs) + (w0 not in arcs)

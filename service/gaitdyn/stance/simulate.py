@@ -1,0 +1,229 @@
+"""``simulate_step``: one stance step of the IP or HAT model (McGrath et al. 2015), in the style of
+``scipy.integrate.solve_ivp`` (a result record with ``success``, ``status``, ``message`` and documented arrays).
+
+The step runs from mid double support to mid double support: 0–100 % of the step = 5–55 % of the gait cycle.
+Every per-sample quantity is computed through Pinocchio at the resampled states (θ, θ̇) of the integrated arc:
+θ̈ by ABA, the hip moment by CRBA + bias (checked by RNEA), the GRF split by induced accelerations (for IP and HAT
+exactly McGrath Eq 16–19 and 30), positions and velocities by forward kinematics.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import pinocchio as pin
+
+from ..body import Subject
+from ..dynamics import load_model
+from ..dynamics.grf import split_unchecked
+from ..errors import InfeasibleGait, NumericalFailure
+from .dynamics import StanceDynamics
+from .integrators import DEFAULT_DT_S, METHODS
+from .presets import Gait, resolve_gait
+from .shooting import initial_angle, shoot
+
+__all__ = ["simulate_step", "StepResult", "StepSummary", "StepChecks"]
+
+#: Bounds that keep every schema-valid request inside its CPU budget.
+SAMPLES_RANGE = (2, 10_001)
+DT_RANGE_S = (1e-4, 1e-2)
+
+
+@dataclass(frozen=True)
+class StepSummary:
+    initial_angle_rad: float
+    initial_angular_velocity_rad_per_s: float
+    final_angular_velocity_rad_per_s: float
+    step_time_s: float
+    step_length_m: float
+    cadence_steps_per_min: float
+    walking_speed_m_per_s: float
+    mean_vertical_grf_bw: float          # fraction of body weight (1.0 = body weight), time mean over the step
+    peak_vertical_grf_bw: float
+    min_vertical_grf_bw: float
+    peak_hip_moment_N_m: float           # max |M|
+    aba_calls: int
+    integrations: int
+
+
+@dataclass(frozen=True)
+class StepChecks:
+    """Consistency checks (max over samples). ``rnea_*``: inverse dynamics of the simulated trajectory;
+    ``grf_split_residual_N``: |total − Σ parts|; ``grf_newton_vs_rnea_N``: induced-acceleration total vs the RNEA
+    root wrench; ``energy_drift_relative``: IP only (conservative), max |E − E0| / E0 (None for the HAT, whose hip
+    moment does work); ``arc_end_error_rad`` and ``step_time_error_s`` against the targets."""
+
+    rnea_pivot_torque_N_m: float
+    rnea_hip_moment_residual_N_m: float
+    grf_split_residual_N: float
+    grf_newton_vs_rnea_N: float
+    energy_drift_relative: float | None
+    arc_end_error_rad: float
+    step_time_error_s: float
+
+
+@dataclass
+class StepResult:
+    """Result of :func:`simulate_step`. Arrays have shape (samples,) unless noted; ``*_xy`` arrays (samples, 2)."""
+
+    success: bool
+    status: int
+    message: str
+    model: str
+    gait: Gait
+    integrator: str
+    dt_s: float | None
+    subject: Subject
+    body_mass_kg: float
+    gravity_m_s2: float
+    t: np.ndarray = field(repr=False)
+    step_percent: np.ndarray = field(repr=False)
+    gait_cycle_percent: np.ndarray = field(repr=False)
+    theta: np.ndarray = field(repr=False)
+    theta_dot: np.ndarray = field(repr=False)
+    theta_ddot: np.ndarray = field(repr=False)
+    hip_position_xy: np.ndarray = field(repr=False)
+    hip_velocity_xy: np.ndarray = field(repr=False)
+    com_position_xy: np.ndarray = field(repr=False)
+    com_velocity_xy: np.ndarray = field(repr=False)
+    grf_xy: np.ndarray = field(repr=False)
+    grf_gravitational_xy: np.ndarray = field(repr=False)
+    grf_centripetal_xy: np.ndarray = field(repr=False)
+    grf_muscular_xy: np.ndarray = field(repr=False)
+    hip_moment: np.ndarray = field(repr=False)   # McGrath's M [N·m], flexion positive
+    summary: StepSummary
+    checks: StepChecks
+
+    @property
+    def body_weight_N(self) -> float:
+        return self.body_mass_kg * self.gravity_m_s2
+
+    def bw(self, xy: np.ndarray) -> np.ndarray:
+        """A force array as a fraction of body weight."""
+        return xy / self.body_weight_N
+
+
+def simulate_step(model: str = "hat", subject: Subject | None = None, gait: "Gait | str | dict | None" = "natural",
+                  *, integrator: str = "dop853", dt_s: float | None = None, samples: int = 101) -> StepResult:
+    """Simulate one stance step of ``model`` (``"ip"`` or ``"hat"``) for ``subject`` walking with ``gait``.
+
+    ``gait``: a preset name (``slow``, ``natural``, ``fast``; scaled to the subject's height), a dict with
+    ``preset`` or ``cadence_steps_per_min`` and ``step_length_m``, or a :class:`Gait`. ``integrator``: ``taylor2``,
+    ``rk4`` (fixed ``dt_s``, default 1 ms) or ``dop853`` (adaptive; ``dt_s`` must be None). ``samples``: points
+    resampled uniformly in time over the step, both ends included.
+    Raises :class:`~gaitdyn.errors.InfeasibleGait` for set-ups the model cannot walk.
+    """
+    if model not in ("ip", "hat"):
+        raise InfeasibleGait("model", model, "stance simulation is defined for the IP and HAT models", "ip, hat")
+    if integrator not in METHODS:
+        raise InfeasibleGait("integrator.method", integrator, "unknown integrator", ", ".join(METHODS))
+    if integrator == "dop853" and dt_s is not None:
+        raise InfeasibleGait("integrator.dt_s", dt_s, "dop853 chooses its own steps", "omit dt_s for dop853")
+    if dt_s is not None and not DT_RANGE_S[0] <= dt_s <= DT_RANGE_S[1]:
+        raise InfeasibleGait("integrator.dt_s", dt_s, "out of the accepted range", "1e-4 to 1e-2 s")
+    if not (isinstance(samples, int) and SAMPLES_RANGE[0] <= samples <= SAMPLES_RANGE[1]):
+        raise InfeasibleGait("samples", samples, "out of the accepted range", "2 to 10001")
+    dt = dt_s if dt_s is not None else DEFAULT_DT_S[integrator]
+    subject = subject or Subject()
+    gm = load_model(model, subject)
+    g = resolve_gait(gait, subject.height_m if subject.preset == "winter" and subject.height_m != 1.8 else None)
+    leg = gm.body.segment("leg")
+    theta0 = initial_angle(g.step_length_m, leg.length_m)
+    T = g.step_time_s
+
+    sd = StanceDynamics(gm)
+    w0, arc, n_int = shoot(sd, theta0, T, integrator, dt)
+    if not arc.reached:
+        return _failed(model, g, integrator, dt, subject, gm, arc.message)
+
+    t = np.linspace(0.0, T, samples)
+    theta, omega = (np.asarray(x, dtype=float) for x in arc.state(t))
+    th_end, om_end = arc.state(np.array([arc.t_end]))
+    theta[-1], omega[-1] = float(np.ravel(th_end)[0]), float(np.ravel(om_end)[0])
+    t[-1] = arc.t_end                           # = T to round-off after the shooting
+    out = _outputs(sd, theta, omega)
+    mass, grav = gm.total_mass_kg, gm.gravity_m_s2
+    bw = out["grf"][:, 1] / (mass * grav)
+    if bw.min() < 0:
+        raise InfeasibleGait("gait.cadence_steps_per_min", g.cadence_steps_per_min,
+                             f"the stance leg would have to pull on the ground (vertical GRF down to "
+                             f"{bw.min():.2f} body weights): walk slower or take longer steps",
+                             "a cadence at which the vertical GRF stays positive")
+    e_drift = None
+    if model == "ip":
+        E = out["energy"]
+        e_drift = float(np.max(np.abs(E - E[0])) / abs(E[0]))
+    summary = StepSummary(
+        initial_angle_rad=theta0, initial_angular_velocity_rad_per_s=float(w0),
+        final_angular_velocity_rad_per_s=float(omega[-1]), step_time_s=float(arc.t_end),
+        step_length_m=g.step_length_m, cadence_steps_per_min=g.cadence_steps_per_min,
+        walking_speed_m_per_s=g.step_length_m / T, mean_vertical_grf_bw=float(_time_mean(t, bw)),
+        peak_vertical_grf_bw=float(bw.max()), min_vertical_grf_bw=float(bw.min()),
+        peak_hip_moment_N_m=float(np.max(np.abs(out["M"]))), aba_calls=sd.aba_calls, integrations=n_int)
+    checks = StepChecks(
+        rnea_pivot_torque_N_m=float(np.max(np.abs(out["rnea_pivot"]))),
+        rnea_hip_moment_residual_N_m=float(np.max(np.abs(out["rnea_hip"] + out["M"]))),
+        grf_split_residual_N=float(np.max(out["split_residual"])),
+        grf_newton_vs_rnea_N=float(np.max(np.abs(out["grf"] - out["grf_rnea"]))),
+        energy_drift_relative=e_drift, arc_end_error_rad=float(abs(theta[-1] + theta0)),
+        step_time_error_s=float(abs(arc.t_end - T)))
+    pct = 100.0 * t / T
+    return StepResult(True, 0, arc.message, model, g, integrator, None if integrator == "dop853" else dt, subject,
+                      mass, grav, t, pct, 5.0 + 0.5 * pct, theta, omega, out["alpha"], out["hip_p"], out["hip_v"],
+                      out["com_p"], out["com_v"], out["grf"], out["grav"], out["cent"], out["musc"], out["M"],
+                      summary, checks)
+
+
+def _time_mean(t, y):
+    return np.trapezoid(y, t) / (t[-1] - t[0])
+
+
+def _outputs(sd: StanceDynamics, theta: np.ndarray, omega: np.ndarray) -> dict:
+    gm, model, data = sd.gm, sd.model, sd.data
+    n = len(theta)
+    hip_frame = model.getFrameId("hip_center")
+    keys2 = ("hip_p", "hip_v", "com_p", "com_v", "grf", "grav", "cent", "musc", "grf_rnea")
+    out = {k: np.zeros((n, 2)) for k in keys2}
+    for k in ("alpha", "M", "rnea_pivot", "rnea_hip", "split_residual", "energy"):
+        out[k] = np.zeros(n)
+    tau = np.zeros(gm.nv)
+    for i, (th, om) in enumerate(zip(theta, omega)):
+        alpha, tau_hip = sd.accel(th, om)
+        q, v, a = sd.q(th), sd.v(om), alpha * sd.d
+        tau[-1] = tau_hip if sd.hat else 0.0
+        split = split_unchecked(model, data, q, v, tau)
+        rnea = pin.rnea(model, data, q, v, a)                 # inverse dynamics check of the simulated motion
+        pin.updateGlobalPlacements(model, data)
+        f_root = data.oMi[1].act(data.f[1]).linear[:2]        # GRF route 3: root wrench (gaitdyn.dynamics.grf)
+        pin.forwardKinematics(model, data, q, v)
+        pin.updateFramePlacement(model, data, hip_frame)
+        vel = pin.getFrameVelocity(model, data, hip_frame, pin.LOCAL_WORLD_ALIGNED)
+        pin.centerOfMass(model, data, q, v)
+        out["alpha"][i], out["M"][i] = alpha, -tau_hip                 # M = −τ_hip (gaitdyn.body.models)
+        out["hip_p"][i] = data.oMf[hip_frame].translation[:2]
+        out["hip_v"][i] = vel.linear[:2]
+        out["com_p"][i], out["com_v"][i] = data.com[0][:2], data.vcom[0][:2]
+        out["grf"][i], out["grav"][i], out["cent"][i] = split.total, split.gravity, split.velocity
+        if sd.hat:
+            out["musc"][i] = split.joints["hip"]
+        out["grf_rnea"][i] = f_root
+        out["rnea_pivot"][i] = rnea[0]
+        out["rnea_hip"][i] = rnea[1] if sd.hat else 0.0
+        out["split_residual"][i] = split.residual()
+        if not sd.hat:                                          # energy is conserved only by the IP
+            out["energy"][i] = pin.computeKineticEnergy(model, data, q, v) + pin.computePotentialEnergy(model, data, q)
+    for k in out:
+        if not np.all(np.isfinite(out[k])):
+            raise NumericalFailure("simulate_step", f"non-finite {k}")
+    return out
+
+
+def _failed(model, g, integrator, dt, subject, gm, message) -> StepResult:
+    e = np.zeros(0)
+    e2 = np.zeros((0, 2))
+    nan = float("nan")
+    s = StepSummary(nan, nan, nan, nan, g.step_length_m, g.cadence_steps_per_min, nan, nan, nan, nan, nan, 0, 0)
+    c = StepChecks(nan, nan, nan, nan, None, nan, nan)
+    return StepResult(False, -1, message, model, g, integrator, dt, subject, gm.total_mass_kg, gm.gravity_m_s2,
+                      e, e, e, e, e, e, e2, e2, e2, e2, e2, e2, e2, e2, e, s, c)
