@@ -1,0 +1,122 @@
+"""GRF decomposition for any model rooted at its stance contact and any trajectory (capability 2).
+
+Given samples of q (and optionally v, a) over time, and the joint torques (given, or from inverse dynamics), the
+GRF at every sample is split by cause into gravity, velocity (centripetal and Coriolis) and each joint's torque,
+the parts summing to the total to round-off (``gaitdyn.dynamics.grf``; for the IP and HAT this is exactly
+McGrath et al. 2015 Eq 16–19 and 30). The contact model is a pin (hinge) at the stance contact: the induced
+accelerations, hence the split, depend on that choice (Chen 2006).
+
+Derivatives: when v or a are not given they are taken from a not-a-knot cubic spline through the samples
+(``scipy.interpolate.CubicSpline``), which needs at least 4 samples at strictly increasing times.
+When torques are given, the total of the split is the GRF those torques *produce* (forward dynamics); it is
+compared with the GRF the given kinematics require (Newton), and the difference is reported.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+from scipy.interpolate import CubicSpline
+
+from ..dynamics import GaitModel
+from ..dynamics.grf import split_unchecked
+from ..errors import InvalidInput, NumericalFailure
+
+__all__ = ["GRFDecomposition", "decompose_grf", "MAX_SAMPLES"]
+
+MAX_SAMPLES = 20_000
+
+
+@dataclass
+class GRFDecomposition:
+    """Arrays (n, 2) in N unless noted; ``joints`` maps every hinge name to its part."""
+
+    time_s: np.ndarray
+    total: np.ndarray
+    gravity: np.ndarray
+    velocity: np.ndarray
+    joints: dict[str, np.ndarray]
+    tau: np.ndarray                   # (n, nv) torques used [N·m]
+    tau_source: str                   # "given" or "inverse_dynamics"
+    derivatives: str                  # how v and a were obtained
+    kinematic_total: np.ndarray       # Newton GRF of the given (q, v, a)
+    contact_model: str = "pin joint at the stance contact (the model's root hinge)"
+
+    @property
+    def split_residual_N(self) -> float:
+        s = self.gravity + self.velocity + sum(self.joints.values(), np.zeros_like(self.total))
+        return float(np.max(np.abs(self.total - s)))
+
+    @property
+    def dynamic_vs_kinematic_N(self) -> float:
+        """Max |GRF produced by the torques − GRF required by the kinematics| (0 to round-off for ID torques)."""
+        return float(np.max(np.abs(self.total - self.kinematic_total)))
+
+
+def _matrix(x, n, width, name) -> np.ndarray:
+    try:
+        arr = np.array(x, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise InvalidInput(name, "must be a list of equal-length lists of numbers") from None
+    if arr.ndim == 1 and width == 1:
+        arr = arr[:, None]
+    if arr.shape != (n, width):
+        raise InvalidInput(name, f"must have shape ({n} samples, {width}), got {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        raise InvalidInput(name, "must be finite (no NaN or infinity)")
+    return arr
+
+
+def decompose_grf(gm: GaitModel, time_s, q, v=None, a=None, tau=None) -> GRFDecomposition:
+    """Split the GRF of trajectory (time_s, q[, v, a]) on ``gm`` (a fixed-base model rooted at its contact)."""
+    model = gm.model
+    if gm.floating_base or model.joints[1].nq != 1:
+        raise InvalidInput("model", "the decomposition needs a model rooted at its stance contact by a hinge "
+                                    "(use biped7, not biped7_floating)")
+    t = np.array(time_s, dtype=np.float64).reshape(-1) if np.ndim(time_s) else np.zeros(0)
+    n = t.size
+    if not 1 <= n <= MAX_SAMPLES:
+        raise InvalidInput("time_s", f"needs 1 to {MAX_SAMPLES} samples, got {n}")
+    if not np.all(np.isfinite(t)):
+        raise InvalidInput("time_s", "must be finite")
+    Q = _matrix(q, n, model.nq, "q_rad")
+    need_spline = v is None or a is None
+    if need_spline:
+        if n < 4:
+            raise InvalidInput("time_s", "at least 4 samples are needed to differentiate q (or give v and a)")
+        if np.any(np.diff(t) <= 0):
+            raise InvalidInput("time_s", "must be strictly increasing")
+    V = _matrix(v, n, model.nv, "v_rad_per_s") if v is not None else CubicSpline(t, Q, axis=0)(t, 1)
+    if a is not None:
+        A = _matrix(a, n, model.nv, "a_rad_per_s2")
+    else:
+        A = CubicSpline(t, V, axis=0)(t, 1) if v is not None else CubicSpline(t, Q, axis=0)(t, 2)
+    derivs = ("given" if not need_spline else
+              "v and a from a cubic spline of q" if v is None and a is None else
+              "a from a cubic spline of v" if a is None else "v from a cubic spline of q")
+
+    data = gm.data()
+    if tau is None:
+        TAU = np.array([pin.rnea(model, data, Q[i], V[i], A[i]) for i in range(n)])
+        source = "inverse_dynamics"
+    else:
+        TAU = _matrix(tau, n, model.nv, "tau_N_m")
+        source = "given"
+    names = [model.names[i] for i in range(1, model.njoints)]
+    total, grav, vel = np.zeros((n, 2)), np.zeros((n, 2)), np.zeros((n, 2))
+    joints = {nm: np.zeros((n, 2)) for nm in names}
+    kin = np.zeros((n, 2))
+    mg = gm.total_mass_kg * np.array(model.gravity.linear[:2])
+    for i in range(n):
+        s = split_unchecked(model, data, Q[i], V[i], TAU[i])
+        total[i], grav[i], vel[i] = s.total, s.gravity, s.velocity
+        for nm in names:
+            joints[nm][i] = s.joints[nm]
+        pin.centerOfMass(model, data, Q[i], V[i], A[i])
+        kin[i] = gm.total_mass_kg * data.acom[0][:2] - mg
+    for arr in (total, grav, vel, kin, TAU, *joints.values()):
+        if not np.all(np.isfinite(arr)):
+            raise NumericalFailure("decompose_grf", "non-finite result")
+    return GRFDecomposition(t, total, grav, vel, joints, TAU, source, derivs, kin)
