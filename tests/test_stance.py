@@ -123,10 +123,10 @@ def test_ip_energy_is_conserved_with_dop853(preset):
 @pytest.mark.parametrize("model", ["ip", "hat"])
 @pytest.mark.parametrize("method,order", [("taylor2", 2), ("rk4", 4)])
 def test_fixed_step_convergence_order(model, method, order):
-    """Error of θ at t = 0.4 s against dop853 (rtol 1e-12) shrinks by 2^order when dt halves (±0.3 in order)."""
+    """Error of θ at t = 0.4 s against dop853 (rtol 1e-13) shrinks by 2^order when dt halves (±0.3 in order)."""
     sd = StanceDynamics(load_model(model))
     th0, w0 = 0.4, -1.8
-    ref = integrate_arc(sd, th0, w0, -th0, method="dop853")
+    ref = integrate_arc(sd, th0, w0, -th0, method="dop853", rtol=1e-13)
     t = np.array([0.4])
     errs = []
     for dt in (8e-3, 4e-3, 2e-3):

@@ -17,7 +17,7 @@ import pinocchio as pin
 from ..errors import InvalidInput, NumericalFailure
 
 __all__ = ["rnea", "aba", "mass_matrix", "bias_forces", "generalized_gravity", "com_kinematics", "COMState",
-           "external_forces", "kinetic_energy", "potential_energy", "as_vector"]
+           "external_forces", "kinetic_energy", "potential_energy", "as_vector", "symmetrize_upper"]
 
 
 def _model(m) -> pin.Model:
@@ -35,6 +35,19 @@ def as_vector(x, n: int, name: str) -> np.ndarray:
     if not np.all(np.isfinite(arr)):
         raise InvalidInput(name, "must be finite (no NaN or infinity)")
     return arr
+
+
+_TRIL: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+
+
+def symmetrize_upper(M: np.ndarray) -> np.ndarray:
+    """Copy the upper triangle onto the lower one in place (Pinocchio's CRBA fills only the upper triangle)."""
+    n = M.shape[0]
+    il = _TRIL.get(n)
+    if il is None:
+        il = _TRIL[n] = np.tril_indices(n, -1)
+    M[il] = M.T[il]
+    return M
 
 
 def _finite(x: np.ndarray, op: str) -> np.ndarray:
@@ -96,9 +109,7 @@ def mass_matrix(m, q, data: pin.Data | None = None) -> np.ndarray:
     model = _model(m)
     (q,) = _qva(model, q)
     data = data or model.createData()
-    M = np.array(pin.crba(model, data, q))
-    M = np.triu(M) + np.triu(M, 1).T
-    return _finite(M, "crba")
+    return _finite(symmetrize_upper(np.array(pin.crba(model, data, q))), "crba")
 
 
 def bias_forces(m, q, v, data: pin.Data | None = None) -> np.ndarray:

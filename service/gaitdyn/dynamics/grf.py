@@ -27,7 +27,7 @@ import numpy as np
 import pinocchio as pin
 
 from ..errors import InvalidInput
-from .core import _finite, _model, _qva, as_vector
+from .core import _finite, _model, _qva, as_vector, symmetrize_upper
 
 __all__ = ["grf_newton", "grf_centroidal", "grf_root_wrench", "GRFSplit", "grf_by_cause", "RootWrench"]
 
@@ -116,8 +116,7 @@ def grf_by_cause(m, q, v, tau, data: pin.Data | None = None) -> GRFSplit:
 
 def split_unchecked(model: pin.Model, data: pin.Data, q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> GRFSplit:
     """:func:`grf_by_cause` without argument checks, for loops that validated their inputs once."""
-    M = pin.crba(model, data, q)
-    M = np.triu(M) + np.triu(M, 1).T
+    M = symmetrize_upper(np.array(pin.crba(model, data, q)))
     g = pin.computeGeneralizedGravity(model, data, q)
     c = pin.nonLinearEffects(model, data, q, v) - g        # C(q, v) v
     J = np.array(pin.jacobianCenterOfMass(model, data, q)).reshape(3, model.nv)[:2]   # (3,) when nv = 1

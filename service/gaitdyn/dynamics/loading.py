@@ -16,6 +16,7 @@ import pinocchio as pin
 from ..body import BodyModel, Subject, body_to_urdf, build_body
 from ..body.anthropometry import G_SI
 from ..errors import InvalidModel
+from .core import symmetrize_upper
 from .urdf_check import validate_planar_urdf
 
 __all__ = ["GaitModel", "load_model", "load_urdf", "model_from_urdf"]
@@ -124,8 +125,7 @@ def load_urdf(xml: str, *, gravity_m_s2: float = G_SI) -> GaitModel:
             raise InvalidModel(f"joint[{model.names[i]}]", "only one-coordinate hinges are accepted")
     if model.parents[1] != 0 or sum(1 for i in range(1, model.njoints) if model.parents[i] == 0) != 1:
         raise InvalidModel("robot", "exactly one hinge must attach the model to its root link (the contact pin)")
-    M = pin.crba(model, model.createData(), pin.neutral(model))
-    M = np.triu(M) + np.triu(M, 1).T
+    M = symmetrize_upper(np.array(pin.crba(model, model.createData(), pin.neutral(model))))
     if not np.all(np.isfinite(M)) or np.linalg.eigvalsh(M)[0] <= 1e-12 * max(1.0, float(np.max(np.abs(M)))):
         raise InvalidModel("robot", "the mass matrix is singular: some hinge moves no mass or inertia")
     return GaitModel("urdf", model, xml, None, False, _hinges(model, False))

@@ -53,9 +53,8 @@ class StanceDynamics:
             return 0.0
         q, v = theta * self.d, omega * self.d
         M = pin.crba(self.model, self.data, q)
-        M[1, 0] = M[0, 1]                            # crba fills the upper triangle
         h = pin.nonLinearEffects(self.model, self.data, q, v)
-        Md = M @ self.d
+        Md = (M[0, 0] - M[0, 1], M[0, 1] - M[1, 1])  # M d with d = (1, −1); CRBA fills the upper triangle
         # rows: pivot  Md0 α = −h0 ;  hip  Md1 α − τ = −h1
         alpha = -h[0] / Md[0]
         return float(Md[1] * alpha + h[1])
@@ -76,5 +75,5 @@ class StanceDynamics:
         """dα/dt from the RNEA derivatives (module docstring)."""
         d = self.d
         dq, dv, da = pin.computeRNEADerivatives(self.model, self.data, theta * d, omega * d, alpha * d)
-        g_th, g_om, g_al = dq[0] @ d, dv[0] @ d, (np.triu(da) + np.triu(da, 1).T)[0] @ d
+        g_th, g_om, g_al = dq[0] @ d, dv[0] @ d, da[0] @ d     # row 0 of M lies in CRBA's upper triangle
         return float(-(g_th * omega + g_om * alpha) / g_al)

@@ -6,7 +6,7 @@
              does not print its expansion; second order is our reading (global error O(h²), tested).
 ``rk4``      classical fixed-step Runge–Kutta (global error O(h⁴)).
 ``dop853``   scipy's adaptive 8(5,3) Dormand–Prince with dense output and a terminal event at θ = θ_end
-             (rtol 1e-12): the default.
+             (rtol 1e-10 by default): the default.
 
 Fixed-step results are made continuous with cubic Hermite interpolation (θ with θ̇, θ̇ with θ̈), which is also
 how the arc's end is located inside the last step. A pendulum that turns back before θ_end (θ̇ changes sign)
@@ -29,8 +29,8 @@ __all__ = ["Arc", "integrate_arc", "METHODS", "DEFAULT_DT_S"]
 
 METHODS = ("taylor2", "rk4", "dop853")
 DEFAULT_DT_S = {"taylor2": 1e-3, "rk4": 1e-3, "dop853": None}
-DOP853_RTOL = 1e-12
-DOP853_ATOL = 1e-13
+DOP853_RTOL = 1e-10          # IP energy drift stays ~1e-11; the shooting absorbs the integrator's own error
+DOP853_ATOL = 1e-12
 
 
 @dataclass
@@ -83,7 +83,7 @@ def _fixed_step(sd: StanceDynamics, theta0, omega0, theta_end, h, t_max, method)
     return _hermite_arc(T, TH, OM, AL, theta_end, False, f"did not reach the final angle within {t_max:g} s")
 
 
-def _dop853(sd: StanceDynamics, theta0, omega0, theta_end, t_max) -> Arc:
+def _dop853(sd: StanceDynamics, theta0, omega0, theta_end, t_max, rtol) -> Arc:
     def rhs(_t, y):
         return (y[1], sd.alpha(y[0], y[1]))
 
@@ -95,13 +95,13 @@ def _dop853(sd: StanceDynamics, theta0, omega0, theta_end, t_max) -> Arc:
         return y[1]
     turn.terminal, turn.direction = True, 1
 
-    sol = solve_ivp(rhs, (0.0, t_max), (theta0, omega0), method="DOP853", rtol=DOP853_RTOL, atol=DOP853_ATOL,
+    sol = solve_ivp(rhs, (0.0, t_max), (theta0, omega0), method="DOP853", rtol=rtol, atol=DOP853_ATOL * rtol / DOP853_RTOL,
                     events=(cross, turn), dense_output=True)
     steps = len(sol.t) - 1
     if sol.status == 1 and len(sol.t_events[0]):
         dense = sol.sol
         return Arc(True, float(sol.t_events[0][0]), lambda s: tuple(dense(s)), steps,
-                   "reached the final angle (dop853, rtol 1e-12)")
+                   f"reached the final angle (dop853, rtol {rtol:g})")
     if sol.status == 1:
         return Arc(False, float(sol.t[-1]), None, steps, "the pendulum turned back before the final angle")
     if sol.status == 0:
@@ -110,10 +110,10 @@ def _dop853(sd: StanceDynamics, theta0, omega0, theta_end, t_max) -> Arc:
 
 
 def integrate_arc(sd: StanceDynamics, theta0: float, omega0: float, theta_end: float, *, method: str = "dop853",
-                  dt_s: float | None = None, t_max: float = 10.0) -> Arc:
+                  dt_s: float | None = None, t_max: float = 10.0, rtol: float = DOP853_RTOL) -> Arc:
     """Integrate from (θ0, θ̇0 < 0) until θ = θ_end (< θ0); see the module docstring for the methods."""
     if method == "dop853":
-        return _dop853(sd, theta0, omega0, theta_end, t_max)
+        return _dop853(sd, theta0, omega0, theta_end, t_max, rtol)
     if method in ("taylor2", "rk4"):
         return _fixed_step(sd, theta0, omega0, theta_end, dt_s or DEFAULT_DT_S[method], t_max, method)
     raise ValueError(f"unknown integrator {method!r}")

@@ -105,14 +105,20 @@ def shoot(sd: StanceDynamics, theta0: float, step_time_s: float, method: str, dt
     # The stage-1 estimate is exact up to quadrature and θ-ODE tolerances (~1e-12) for dop853; fixed-step
     # integrators differ from it by their own O(dt²)/O(dt⁴) error, so their bracket starts wider.
     delta = 1e-9 if method == "dop853" else 1e-4
+    f_est = f(w_est)
+    if f_est == 0.0:
+        return w_est, arcs[w_est], 1
+    # T decreases with |θ̇0|: too long an arc (f > 0) needs a faster start, i.e. a more negative θ̇0.
+    sign = 1.0 if f_est > 0 else -1.0
     for _ in range(10):
-        a, b = w_est * (1 - delta), w_est * (1 + delta)         # |b| > |a|: faster start, shorter arc
-        if f(a) >= 0 >= f(b):
+        other = w_est * (1 + sign * delta)
+        if f(other) * f_est <= 0:
             break
         delta *= 10
     else:
         raise InfeasibleGait("gait.cadence_steps_per_min", 60 / step_time_s,
                              f"no initial velocity meets the step time with the {method} integrator", "")
+    a, b = sorted((w_est, other))
     w0 = brentq(f, a, b, xtol=1e-14, rtol=1e-13)
     arc = arcs.get(w0) or integrate_arc(sd, theta0, w0, -theta0, method=method, dt_s=dt_s, t_max=4 * step_time_s)
     return w0, arc, len(arcs) + (w0 not in arcs)

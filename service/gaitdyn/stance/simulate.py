@@ -99,6 +99,11 @@ class StepResult:
     def body_weight_N(self) -> float:
         return self.body_mass_kg * self.gravity_m_s2
 
+    @property
+    def hip_moment_per_kg(self) -> np.ndarray:
+        """McGrath's M normalised by body mass [N·m/kg]."""
+        return self.hip_moment / self.body_mass_kg
+
     def bw(self, xy: np.ndarray) -> np.ndarray:
         """A force array as a fraction of body weight."""
         return xy / self.body_weight_N
