@@ -3,6 +3,7 @@
 from .core import (COMState, aba, as_vector, bias_forces, com_kinematics, external_forces, generalized_gravity,
                    kinetic_energy, mass_matrix, potential_energy, rnea)
 from .grf import GRFSplit, RootWrench, grf_by_cause, grf_centroidal, grf_newton, grf_root_wrench
+from .inverse import InverseDynamics, floating_base_motion, inverse_dynamics, segment_angle
 from .loading import GaitModel, load_model, load_urdf, model_from_urdf
 from .urdf_check import validate_planar_urdf
 
@@ -10,5 +11,6 @@ __all__ = [
     "COMState", "aba", "as_vector", "bias_forces", "com_kinematics", "external_forces", "generalized_gravity",
     "kinetic_energy", "mass_matrix", "potential_energy", "rnea",
     "GRFSplit", "RootWrench", "grf_by_cause", "grf_centroidal", "grf_newton", "grf_root_wrench",
+    "InverseDynamics", "floating_base_motion", "inverse_dynamics", "segment_angle",
     "GaitModel", "load_model", "load_urdf", "model_from_urdf", "validate_planar_urdf",
 ]
