@@ -85,6 +85,8 @@ def inverse_dynamics(gm: GaitModel, q, v, a, forces: dict | None = None) -> Inve
     n = q.shape[0]
     if q.shape != (n, model.nq) or v.shape != (n, model.nv) or a.shape != (n, model.nv):
         raise InvalidInput("trajectory", f"q must be (n, {model.nq}), v and a (n, {model.nv})")
+    if not (np.all(np.isfinite(q)) and np.all(np.isfinite(v)) and np.all(np.isfinite(a))):
+        raise InvalidInput("trajectory", "q, v and a must be finite")
     forces = forces or {}
     ids = {}
     for name, (f, p) in forces.items():
@@ -93,6 +95,8 @@ def inverse_dynamics(gm: GaitModel, q, v, a, forces: dict | None = None) -> Inve
         f, p = np.asarray(f, float), np.asarray(p, float)
         if f.shape != (n, 2) or p.shape != (n, 2):
             raise InvalidInput(f"forces[{name}]", "force and point must be (n, 2)")
+        if not (np.all(np.isfinite(f)) and np.all(np.isfinite(p))):
+            raise InvalidInput(f"forces[{name}]", "force and point must be finite")
         ids[model.getJointId(name)] = (f, p)
     data = gm.data()
     tau = np.zeros((n, model.nv))
