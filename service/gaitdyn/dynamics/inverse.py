@@ -76,8 +76,10 @@ class InverseDynamics:
 
 
 def inverse_dynamics(gm: GaitModel, q, v, a, forces: dict | None = None) -> InverseDynamics:
-    """RNEA at every sample with external forces ``{joint_name: (f_W (n, 2) [N], p_W (n, 2) [m])}``: a planar force
-    acting at a world point on that joint's body. Requires a floating-base model."""
+    """RNEA at every sample with external forces ``{joint_name: (f_W (n, 2) [N], p_W (n, 2) [m][, m_z (n,) [N·m]])}``:
+    a planar force acting at a world point on that joint's body, plus an optional pure couple about z. Several
+    entries may name the same body through ``{"body#k": ...}`` keys (the text after ``#`` is ignored).
+    Requires a floating-base model."""
     model = gm.model
     if not gm.floating_base:
         raise InvalidInput("model", "inverse_dynamics needs a model with a planar floating base")
@@ -89,15 +91,17 @@ def inverse_dynamics(gm: GaitModel, q, v, a, forces: dict | None = None) -> Inve
         raise InvalidInput("trajectory", "q, v and a must be finite")
     forces = forces or {}
     ids = {}
-    for name, (f, p) in forces.items():
+    for key, spec in forces.items():
+        name = key.split("#")[0]
         if not model.existJointName(name):
             raise InvalidInput("forces", f"unknown joint {name!r}")
-        f, p = np.asarray(f, float), np.asarray(p, float)
+        f, p = np.asarray(spec[0], float), np.asarray(spec[1], float)
+        mz = np.zeros(n) if len(spec) < 3 else np.asarray(spec[2], float).reshape(n)
         if f.shape != (n, 2) or p.shape != (n, 2):
             raise InvalidInput(f"forces[{name}]", "force and point must be (n, 2)")
-        if not (np.all(np.isfinite(f)) and np.all(np.isfinite(p))):
-            raise InvalidInput(f"forces[{name}]", "force and point must be finite")
-        ids[model.getJointId(name)] = (f, p)
+        if not (np.all(np.isfinite(f)) and np.all(np.isfinite(p)) and np.all(np.isfinite(mz))):
+            raise InvalidInput(f"forces[{name}]", "force, point and couple must be finite")
+        ids.setdefault(model.getJointId(name), []).append((f, p, mz))
     data = gm.data()
     tau = np.zeros((n, model.nv))
     fext = pin.StdVec_Force()
@@ -108,10 +112,11 @@ def inverse_dynamics(gm: GaitModel, q, v, a, forces: dict | None = None) -> Inve
             pin.forwardKinematics(model, data, q[i])
             for jid in range(model.njoints):
                 fext[jid] = pin.Force.Zero()
-            for jid, (f, p) in ids.items():
-                lin = np.array([f[i, 0], f[i, 1], 0.0])
-                ang = np.array([0.0, 0.0, p[i, 0] * f[i, 1] - p[i, 1] * f[i, 0]])   # about the world origin
-                fext[jid] = fext[jid] + data.oMi[jid].actInv(pin.Force(lin, ang))
+            for jid, specs in ids.items():
+                for f, p, mz in specs:
+                    lin = np.array([f[i, 0], f[i, 1], 0.0])
+                    ang = np.array([0.0, 0.0, p[i, 0] * f[i, 1] - p[i, 1] * f[i, 0] + mz[i]])   # about the origin
+                    fext[jid] = fext[jid] + data.oMi[jid].actInv(pin.Force(lin, ang))
         tau[i] = pin.rnea(model, data, q[i], v[i], a[i], fext)
     if not np.all(np.isfinite(tau)):
         raise NumericalFailure("inverse_dynamics", "non-finite torques")

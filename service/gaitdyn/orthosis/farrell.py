@@ -1,0 +1,402 @@
+"""Farrell's HIPROG reproduced (``method="farrell"``): KINEM, BSOLU, FSOLU, FRACEQ and RODYN of the paper's
+Appendix D, with the hinge torques of Eq B-21, λ = T Z{(K + Ψ) ω̇ + P F − L − Q}, computed through Pinocchio RNEA
+on the trunk-rooted 7-member model (``biped7_floating``); ``tests/farrell_oracle.py`` implements Eq B-1…B-29
+directly and the two agree to round-off.
+
+Why RNEA gives B-21. Eq B-21 is the Newton–Euler rotational equation of each member with the hinge forces
+eliminated through the subtrees' Newton laws; λ = T X sums it from each foot up to its hip (hinge j: torque of the
+trunk-side member on the foot-side member, counter-clockwise positive — a Pinocchio hinge torque of parent on
+child). The formalism uses the whole-body COM acceleration *implied by the external forces*, a_c* = Σ F / M + g⃗,
+so every member is given its kinematic acceleration (Eq A-4/A-5) shifted by δ = a_c* − a_c,kin; we give the
+floating base that shift. The trunk's own equation is never imposed: its residual ε = Σ X = Ḣ_c − M_c,ext is the
+base moment RNEA reports, which HIPROG never computes and books silently on the trunk. We report it.
+
+Readings (default = the listing, switchable where the listing and the text disagree; see ``FarrellOptions``):
+D1 derivatives   central differences on 100 samples (listing, = App. A) | periodic-spline derivatives (text)
+D2 foot_rates    ω = ω̇ = 0 for the feet (listing) | central differences of the slaved foot angles (text)
+D3 trunk_rate    lagged backward differences with the dead first-entry guard: a spike ±β4/τ² at samples 2–3 when
+                 the tilt is not zero (listing) | zero for a constant tilt (the listing's own comment)
+K3 foot_law      piecewise quadratic in single support (listing) | linear (text)
+K6 bsolu_lengths right-leg lengths for both legs (listing) | each leg its own (inference)
+F1 restoring     the total restoring force R on *both* feet in P F, f R and (1 − f) R in the instep couples
+                 (listing) | B-23 split: ρ1y = f R_y, ρ7y = (1 − f) R_y, ρ_rear,x = ζ ρ_rear,y, the front foot takes
+                 R_x − ρ_rear,x (text, with the friction coefficient ζ the listing declares and never uses; in
+                 double support 2 the rear foot is member 1 — an inference; in single support the stance foot
+                 carries all of R)
+F2 fraceq        the listing's weight-fraction balance (trunk left out, lever arms |L sin β|, OCR repairs
+                 WDOT→WEIGHT ×2 and one parenthesis) | the exact moment balance about the right contact, trunk
+                 included, true lever arms (inference; with the split forces it makes ε = 0 in double support)
+Fixed (listing only): 100 samples per cycle; double support at samples 1–11 and 51–61 (the text's "12 % of the
+first half-cycle" is 10 % in the listing); sample 1 is a right flat-foot strike; FSOLU runs twice per sample and
+the base foot (Eq A-4 or A-5) is chosen from the provisional weight fraction (> 0.5 or sample ≤ 2 → right);
+f is not clamped (values outside [0, 1] are reported); the contact point jumps from mid-foot to the instep when the
+foot angle drops below 1.57 rad. An ``ACOS`` argument outside [−1, 1] (impossible foot slaving) raises
+InvalidInput naming the sample instead of producing NaN.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..body.anthropometry import FOOT_M, LBF_N
+from ..dynamics import GaitModel, inverse_dynamics
+from ..errors import InvalidInput
+
+__all__ = ["FarrellOptions", "FarrellResult", "run_farrell", "NPCYCL", "FT_LBF_PER_N_M"]
+
+NPCYCL = 100
+FT_LBF_PER_N_M = 1.0 / (LBF_N * FOOT_M)        # 1 N·m = 0.737562 ft·lbf
+PI2 = np.pi / 2
+R_FOOT, R_SHANK, R_THIGH, TRUNK, L_THIGH, L_SHANK, L_FOOT = range(7)
+MEMBERS = ("right_foot", "right_shank", "right_thigh", "trunk", "left_thigh", "left_shank", "left_foot")
+HINGES = ("right_ankle", "right_knee", "right_hip", "left_hip", "left_knee", "left_ankle")   # Farrell's 1..6
+
+
+@dataclass(frozen=True)
+class FarrellOptions:
+    derivatives: str = "central_differences"     # | "spline"
+    foot_rates: str = "zero"                     # | "differentiated"
+    trunk_rate: str = "listing"                  # | "constant"
+    foot_law: str = "quadratic"                  # | "linear"
+    bsolu_lengths: str = "right_leg"             # | "own_leg"
+    restoring_force: str = "both_feet"           # | "split"
+    fraceq: str = "listing"                      # | "exact"
+    friction_coefficient: float = 0.0            # ζ, used by restoring_force="split" only (the listing ignores it)
+
+    def check(self) -> "FarrellOptions":
+        allowed = {"derivatives": ("central_differences", "spline"), "foot_rates": ("zero", "differentiated"),
+                   "trunk_rate": ("listing", "constant"), "foot_law": ("quadratic", "linear"),
+                   "bsolu_lengths": ("right_leg", "own_leg"), "restoring_force": ("both_feet", "split"),
+                   "fraceq": ("listing", "exact")}
+        for k, vals in allowed.items():
+            if getattr(self, k) not in vals:
+                raise InvalidInput(f"farrell.{k}", f"must be one of {', '.join(vals)}")
+        if not 0.0 <= self.friction_coefficient <= 2.0:
+            raise InvalidInput("friction_coefficient", "must be between 0 and 2")
+        return self
+
+
+@dataclass
+class FarrellResult:
+    """Per-sample (NP = 1…100 → rows 0…99) PARTAB quantities in SI; ``lam`` (100, 6) hinge torques λ1…λ6 [N·m]
+    (Farrell's sign: on the foot-side member, counter-clockwise +), ``X`` (100, 7) the bracket of B-21,
+    ``trunk_residual`` (100,) ε [N·m], ``restor`` (100, 2) R [N], ``rho1``/``rho7`` the foot forces [N] used in
+    P F, ``frac`` f, ``beta``/``omega``/``wdot`` (100, 7), ``tapprx`` (100, 4) the listing's static swing-leg
+    torques (R knee, R hip, L hip, L knee; NaN where the listing leaves its 1e9 sentinel), ``cosb`` the ACOS
+    arguments in double support (NaN elsewhere)."""
+
+    tau_s: float
+    frac: np.ndarray
+    beta: np.ndarray
+    omega: np.ndarray
+    wdot: np.ndarray
+    restor: np.ndarray
+    rho1: np.ndarray
+    rho7: np.ndarray
+    couple1: np.ndarray
+    couple7: np.ndarray
+    point1: np.ndarray
+    point7: np.ndarray
+    lam: np.ndarray
+    trunk_residual: np.ndarray
+    base_force_residual: np.ndarray
+    tapprx: np.ndarray
+    cosb: np.ndarray
+    options: FarrellOptions
+    warnings: list
+
+    def ft_lbf(self, x: np.ndarray) -> np.ndarray:
+        return x * FT_LBF_PER_N_M
+
+
+def _geometry(gm: GaitModel):
+    b = gm.body
+    L = np.array([b.segment(n).length_m for n in MEMBERS])
+    m = np.array([b.composite(n).mass_kg for n in MEMBERS])
+    c_low = np.array([b.composite(n).com_from_low_m for n in MEMBERS])    # COM from each member's lower end
+    I = np.array([b.composite(n).inertia_com_kg_m2 for n in MEMBERS])
+    return L, m, c_low, I
+
+
+def _bsolu(hip, knee, L, beta4, opt: FarrellOptions):
+    """Segment angles per sample (BSOLU): β3 = β4 + hip, β2 = β3 − knee, left with the half-cycle offset;
+    feet slaved (double support: the longer leg's foot flat, the other's angle equalises the hip heights;
+    single support: quadratic or linear law between the boundary values)."""
+    beta = np.zeros((NPCYCL, 7))
+    cosb = np.full(NPCYCL, np.nan)
+    Lr = (L[R_FOOT], L[R_SHANK], L[R_THIGH])
+    Ll = Lr if opt.bsolu_lengths == "right_leg" else (L[L_FOOT], L[L_SHANK], L[L_THIGH])
+    bini = bfin = None
+    for NP in range(1, NPCYCL + 1):
+        n, nh = NP - 1, (NP - 1 + NPCYCL // 2) % NPCYCL
+        b = beta[n]
+        b[TRUNK] = beta4
+        b[R_THIGH], b[L_THIGH] = beta4 + hip[n], beta4 + hip[nh]
+        b[R_SHANK], b[L_SHANK] = b[R_THIGH] - knee[n], b[L_THIGH] - knee[nh]
+        if NP < 12 or 51 <= NP < 62:
+            # vertical hip height through each leg without its foot; the foot angle makes up the difference
+            h_r = Lr[2] * np.cos(b[R_THIGH]) + Lr[1] * np.cos(b[R_SHANK])
+            h_l = Ll[2] * np.cos(b[L_THIGH]) + Ll[1] * np.cos(b[L_SHANK])
+            lead, trail, diff = ((R_FOOT, L_FOOT, h_r - h_l) if NP < 12 else (L_FOOT, R_FOOT, h_l - h_r))
+            cb = diff / Lr[0]
+            if abs(cb) > 1.0:
+                raise InvalidInput("kinematics", f"impossible foot slaving at sample {NP} ({NP - 1} % of the cycle): "
+                                                 f"the legs' heights differ by {abs(diff):.3f} m, more than a foot "
+                                                 f"length ({Lr[0]:.3f} m) can make up (ACOS argument {cb:.3f})")
+            cosb[n] = cb
+            t1 = np.arccos(abs(cb))
+            b[lead], b[trail] = (PI2, t1) if cb >= 0 else (t1, PI2)
+            if NP == 1:
+                bini = b[L_FOOT]
+            if NP == 11:
+                bfin = b[L_FOOT]
+        else:
+            k = NP - 11 if NP < 51 else NP - 61
+            st, sw = (R_FOOT, L_FOOT) if NP < 51 else (L_FOOT, R_FOOT)
+            if opt.foot_law == "quadratic":
+                if k < 20:
+                    b[st] = PI2 - (PI2 - bini) * k ** 2 / 800.0
+                    b[sw] = bfin + (PI2 - bfin) * k ** 2 / 800.0
+                else:
+                    b[st] = bini + (PI2 - bini) * (40 - k) ** 2 / 800.0
+                    b[sw] = PI2 - (PI2 - bfin) * (40 - k) ** 2 / 800.0
+            else:
+                b[st] = PI2 + (bini - PI2) * k / 40.0
+                b[sw] = bfin + (PI2 - bfin) * k / 40.0
+    return beta, cosb
+
+
+def _d2r(Z, right_base: bool) -> np.ndarray:
+    """COM accelerations (2, 7) from Z_j = L_j ü_j by Eq A-4 (bottom of member 1 fixed) or A-5 (member 7);
+    for uniform rods (COM at mid-length), as the listing."""
+    z = [Z[:, j] for j in range(7)]
+    if right_base:
+        s1, s2, s3 = z[0], z[0] + z[1], z[0] + z[1] + z[2]
+        cols = [0.5 * z[0], s1 + 0.5 * z[1], s2 + 0.5 * z[2], s3 + 0.5 * z[3], s3 - 0.5 * z[4],
+                s3 - z[4] - 0.5 * z[5], s3 - z[4] - z[5] - 0.5 * z[6]]
+    else:
+        s = z[6] + z[5] + z[4]
+        cols = [s - z[2] - z[1] - 0.5 * z[0], s - z[2] - 0.5 * z[1], s - 0.5 * z[2], s + 0.5 * z[3],
+                z[6] + z[5] + 0.5 * z[4], z[6] + 0.5 * z[5], 0.5 * z[6]]
+    return np.stack(cols, axis=1)
+
+
+def _fraceq_listing(b, om, wd, L, W, Ry):
+    """FRACEQ as listed (with the OCR repairs of the module docstring): f = 1 − Γ / (ARM R_y)."""
+    U = np.array([-np.sin(b), np.cos(b)])
+
+    def Z(k, j):
+        return ((U[:, k] @ U[:, j]) * (wd[k] + wd[j]) + (om[k] ** 2 - om[j] ** 2) * np.sin(b[j] - b[k])) * L[k] * L[j]
+
+    def sgn(a, c):
+        return -1.0 if (a - 3) * (c - 3) < 0 else 1.0
+
+    gam = arm = 0.0
+    for i in (0, 1, 2, 4, 5, 6):
+        G = 0.3333 * L[i] ** 2 * wd[i]
+        for j in [jj for jj in range(i) if jj != 3]:
+            G += L[j] ** 2 * wd[j]
+            for k in [kk for kk in range(j) if kk != 3]:
+                G += sgn(j, k) * Z(k, j)
+            G += 0.5 * sgn(j, i) * Z(j, i)
+        G *= W[i][1]                              # m_i (WEIGHT(I)/GRAV)
+        s = -1.0 if i == 0 else 1.0
+        rs = abs(L[i] * np.sin(b[i]))
+        if i != 0:
+            arm += s * rs
+        gam += W[i][0] * s * rs - G               # WEIGHT(I) · lever arm
+    return 1.0 - gam / (arm * Ry)
+
+
+def _positions(b, L, c_low):
+    """World points with the right instep at the origin (Eq C-2): joints, insteps and COMs of all members."""
+    u = np.stack([-np.sin(b), np.cos(b)], axis=1)
+    ankle_r = L[0] * u[0]
+    knee_r = ankle_r + L[1] * u[1]
+    hip = knee_r + L[2] * u[2]
+    knee_l = hip - L[4] * u[4]
+    ankle_l = knee_l - L[5] * u[5]
+    instep_l = ankle_l - L[6] * u[6]
+    low = [np.zeros(2), ankle_r, knee_r, hip, knee_l, ankle_l, instep_l]
+    com = np.array([low[i] + c_low[i] * u[i] for i in range(7)])
+    return dict(u=u, hip=hip, instep_r=np.zeros(2), instep_l=instep_l, com=com)
+
+
+def _fraceq_exact(b, om, wd, L, m, c_low, I, g, Ry, right_base_acc, pts1, pts7):
+    """Moment balance about the right contact O (trunk included, true lever arms):
+    f = (Ḣ_O + g Σ m_i x_i − x_7 R_y) / ((x_1 − x_7) R_y), with x_1, x_7 the two contact abscissas."""
+    P = _positions(b, L, c_low)
+    a = right_base_acc                               # (2, 7) COM accelerations with the right base
+    r = P["com"]
+    H = np.sum(I * wd) + np.sum(m * (r[:, 0] * a[1] - r[:, 1] * a[0]))
+    x1, x7 = pts1[0], pts7[0]
+    return (H + g * np.sum(m * r[:, 0]) - x7 * Ry) / ((x1 - x7) * Ry)
+
+
+def run_farrell(gm: GaitModel, hip_rad: np.ndarray, knee_rad: np.ndarray, cycles_per_min: float,
+                tilt_rad: float = 0.0, options: FarrellOptions = FarrellOptions(),
+                hip_spline=None, knee_spline=None) -> FarrellResult:
+    """HIPROG for 100 samples per cycle (NP = 1 at a right flat-foot strike) of the right hip and knee angles.
+
+    ``hip_spline``/``knee_spline``: periodic histories for ``derivatives="spline"`` (callables of time, nu)."""
+    opt = options.check()
+    if gm.name != "biped7_floating":
+        raise InvalidInput("model", "the farrell method runs on the biped7_floating model")
+    hip, knee = np.asarray(hip_rad, float), np.asarray(knee_rad, float)
+    if hip.shape != (NPCYCL,) or knee.shape != (NPCYCL,):
+        raise InvalidInput("kinematics", f"the farrell method needs {NPCYCL} samples per cycle")
+    tau = 60.0 / (cycles_per_min * NPCYCL)
+    L, m, c_low, I = _geometry(gm)
+    M, g = m.sum(), gm.gravity_m_s2
+    W = np.stack([m * g, m], axis=1)              # (weight, mass) per member
+    beta_all, cosb = _bsolu(hip, knee, L, tilt_rad, opt)
+
+    def cd(a):
+        return (np.roll(a, -1, 0) - np.roll(a, 1, 0)) / (2 * tau)
+
+    def cd2(a):
+        return (np.roll(a, -1, 0) - 2 * a + np.roll(a, 1, 0)) / tau ** 2
+
+    if opt.derivatives == "spline":
+        if hip_spline is None or knee_spline is None:
+            raise InvalidInput("farrell.derivatives", "spline derivatives need the fitted histories")
+        t = np.arange(NPCYCL) * tau
+        rh, rk, ah, ak = hip_spline(t, 1), knee_spline(t, 1), hip_spline(t, 2), knee_spline(t, 2)
+    else:
+        rh, rk, ah, ak = cd(hip), cd(knee), cd2(hip), cd2(knee)
+    bf = {0: (cd(beta_all[:, 0]), cd2(beta_all[:, 0])), 6: (cd(beta_all[:, 6]), cd2(beta_all[:, 6]))}
+
+    frac = np.zeros(NPCYCL + 1)
+    D2R = np.zeros((2, 7))
+    b4prev = w4prev = beta4_state = 0.0
+    n_out = NPCYCL
+    rec = {k: np.zeros((n_out, d)) for k, d in (("beta", 7), ("omega", 7), ("wdot", 7), ("restor", 2), ("rho1", 2),
+                                                ("rho7", 2), ("p1", 2), ("p7", 2), ("pos", 2))}
+    rec.update(couple1=np.zeros(n_out), couple7=np.zeros(n_out), tapprx=np.full((n_out, 4), np.nan))
+    q = np.zeros((n_out, gm.nq))
+    v = np.zeros((n_out, gm.nv))
+    a = np.zeros((n_out, gm.nv))
+    warnings: list[str] = []
+
+    def fsolu(NP, b, om, wd, right_acc=None, pts=None):
+        R = np.array([0.0, M * g]) + D2R @ m
+        if NP < 12:
+            if opt.fraceq == "listing":
+                frac[NP] = _fraceq_listing(b, om, wd, L, W, R[1])
+            else:
+                frac[NP] = _fraceq_exact(b, om, wd, L, m, c_low, I, g, R[1], right_acc, *pts)
+        elif NP < 51:
+            frac[NP] = 1.0
+        elif NP < 62:
+            frac[NP] = 1.0 - frac[NP - 50]
+        else:
+            frac[NP] = 0.0
+        return R
+
+    for NP in range(1, NPCYCL + 1):
+        n, nh = NP - 1, (NP - 1 + NPCYCL // 2) % NPCYCL
+        om, wd = np.zeros(7), np.zeros(7)
+        if opt.trunk_rate == "listing":            # KINEM's lagged differences; the IENTRY guards are dead code
+            om[TRUNK] = (beta4_state - b4prev) / tau
+            b4prev = beta4_state
+            wd[TRUNK] = (om[TRUNK] - w4prev) / tau
+            w4prev = om[TRUNK]
+        beta4_state = tilt_rad
+        b = beta_all[n].copy()
+        om[R_THIGH] = om[TRUNK] + rh[n]
+        om[R_SHANK] = om[R_THIGH] - rk[n]
+        wd[R_THIGH] = wd[TRUNK] + ah[n]
+        wd[R_SHANK] = wd[R_THIGH] - ak[n]
+        om[L_THIGH] = om[TRUNK] + rh[nh]
+        om[L_SHANK] = om[L_THIGH] - rk[nh]
+        wd[L_THIGH] = wd[TRUNK] + ah[nh]
+        wd[L_SHANK] = wd[L_THIGH] - ak[nh]
+        if opt.foot_rates == "differentiated":
+            om[R_FOOT], wd[R_FOOT] = bf[0][0][n], bf[0][1][n]
+            om[L_FOOT], wd[L_FOOT] = bf[6][0][n], bf[6][1][n]
+        D2U = np.array([-wd * np.cos(b) + om ** 2 * np.sin(b), -wd * np.sin(b) - om ** 2 * np.cos(b)])
+        Z = L * D2U
+        P = _positions(b, L, c_low)
+        mid = lambda i, low: low + 0.5 * L[i] * P["u"][i]          # noqa: E731  (centre of a flat foot)
+        pt1 = P["instep_r"] if b[R_FOOT] < 1.57 else mid(R_FOOT, P["instep_r"])
+        pt7 = P["instep_l"] if b[L_FOOT] < 1.57 else mid(L_FOOT, P["instep_l"])
+        right_acc = _d2r(Z, True)
+        fsolu(NP, b, om, wd, right_acc, (pt1, pt7))                 # pass 1: the previous sample's D2R
+        right_base = frac[NP] > 0.5 or NP <= 2
+        D2R = right_acc if right_base else _d2r(Z, False)
+        R = fsolu(NP, b, om, wd, right_acc, (pt1, pt7))             # pass 2 (RODYN)
+        f = frac[NP]
+        # forces on the feet
+        c1 = c7 = 0.0
+        p1, p7 = P["com"][R_FOOT], P["com"][L_FOOT]
+        if opt.restoring_force == "both_feet":
+            r1 = r7 = R
+            if b[R_FOOT] < 1.57:                       # instep couples with f R and (1 − f) R (RODYN)
+                d = P["instep_r"] - p1
+                c1 = d[0] * f * R[1] - d[1] * f * R[0]
+            if b[L_FOOT] < 1.57:
+                d = P["instep_l"] - p7
+                c7 = d[0] * (1 - f) * R[1] - d[1] * (1 - f) * R[0]
+        else:
+            zeta = opt.friction_coefficient
+            if NP < 12 or 51 <= NP < 62:                # B-23; the rear foot pushes back with friction ζ
+                r1y, r7y = f * R[1], (1 - f) * R[1]
+                if NP < 12:
+                    r7x = zeta * r7y
+                    r1, r7 = np.array([R[0] - r7x, r1y]), np.array([r7x, r7y])
+                else:
+                    r1x = zeta * r1y
+                    r1, r7 = np.array([r1x, r1y]), np.array([R[0] - r1x, r7y])
+            elif NP < 51:
+                r1, r7 = R.copy(), np.zeros(2)
+            else:
+                r1, r7 = np.zeros(2), R.copy()
+            p1, p7 = pt1, pt7
+        if not 0.0 <= f <= 1.0 and NP < 12:
+            warnings.append(f"weight fraction f = {f:.3f} outside [0, 1] at sample {NP}")
+        # Pinocchio state: base at the hip, orientation β4; the base's linear velocity does not enter (only the
+        # classical acceleration does), so it is set to zero and the base acceleration carries the COM shift δ.
+        a_c_kin = D2R @ m / M
+        a_c_star = (r1 + r7) / M + np.array([0.0, -g])
+        a_hip = (Z[:, 0] + Z[:, 1] + Z[:, 2]) if right_base else (Z[:, 6] + Z[:, 5] + Z[:, 4])
+        a_hip = a_hip + a_c_star - a_c_kin
+        cphi, sphi = np.cos(b[TRUNK]), np.sin(b[TRUNK])
+        hinge_b = {"right_hip": (R_THIGH, TRUNK), "right_knee": (R_SHANK, R_THIGH), "right_ankle": (R_FOOT, R_SHANK),
+                   "left_hip": (L_THIGH, TRUNK), "left_knee": (L_SHANK, L_THIGH), "left_ankle": (L_FOOT, L_SHANK)}
+        q[n, :4] = [P["hip"][0], P["hip"][1], cphi, sphi]
+        v[n, 2], a[n, 2] = om[TRUNK], wd[TRUNK]
+        a[n, 0:2] = [cphi * a_hip[0] + sphi * a_hip[1], -sphi * a_hip[0] + cphi * a_hip[1]]
+        for jn, (child, parent) in hinge_b.items():
+            iq, iv = gm.q_index(jn), gm.v_index(jn)
+            q[n, iq] = b[child] - b[parent]
+            v[n, iv] = om[child] - om[parent]
+            a[n, iv] = wd[child] - wd[parent]
+        for k, val in (("beta", b), ("omega", om), ("wdot", wd), ("restor", R), ("rho1", r1), ("rho7", r7),
+                       ("p1", p1), ("p7", p7)):
+            rec[k][n] = val
+        rec["couple1"][n], rec["couple7"][n] = c1, c7
+        rec["tapprx"][n] = _tapprx(NP, b, L, W[:, 0])
+
+    # the feet are the bodies of the ankle hinges in the trunk-rooted model
+    out = inverse_dynamics(gm, q, v, a, {"right_ankle": (rec["rho1"], rec["p1"], rec["couple1"]),
+                                         "left_ankle": (rec["rho7"], rec["p7"], rec["couple7"])})
+    lam = np.stack([out.torque(h) for h in HINGES], axis=1)
+    return FarrellResult(tau, frac[1:].copy(), rec["beta"], rec["omega"], rec["wdot"], rec["restor"], rec["rho1"],
+                         rec["rho7"], rec["couple1"], rec["couple7"], rec["p1"], rec["p7"], lam, out.base_moment,
+                         out.base_force_W, rec["tapprx"], cosb, opt, warnings)
+
+
+def _tapprx(NP, b, L, W):
+    """The listing's "Approx." columns: static swing-leg torques, foot lumped at the ankle (NaN = sentinel)."""
+    ta = np.full(4, np.nan)
+    if NP > 61:
+        ta[0] = (W[0] + 0.5 * W[1]) * L[1] * np.sin(b[1])
+        ta[1] = (W[2] * 0.5 * L[2] * np.sin(b[2]) + W[1] * (L[2] * np.sin(b[2]) + 0.5 * L[1] * np.sin(b[1]))
+                 + W[0] * (L[2] * np.sin(b[2]) + L[1] * np.sin(b[1])))
+    if 11 < NP < 51:
+        ta[3] = (W[6] + 0.5 * W[5]) * L[5] * np.sin(b[5])
+        ta[2] = (W[4] * 0.5 * L[4] * np.sin(b[4]) + W[5] * (L[4] * np.sin(b[4]) + 0.5 * L[5] * np.sin(b[5]))
+                 + W[6] * (L[4] * np.sin(b[4]) + L[5] * np.sin(b[5])))
+    return ta

@@ -1,0 +1,91 @@
+"""Periodic angle histories over one gait cycle: closure, periodic cubic spline, zero-lag periodic low-pass.
+
+A history is sampled at n points spanning the whole cycle, 0 % to 100 % inclusive (the last sample is the next
+initial contact and should equal the first), or at given times. Farrell fitted periodic cubic splines so that the
+first two derivatives are continuous across the cycle boundary (Farrell, "Basic concepts"); we do the same with
+``scipy.interpolate.CubicSpline(bc_type="periodic")``. When the first and last samples disagree, the gap is
+reported and both ends are replaced by their mean before the fit (a periodic spline needs them equal).
+
+Low-pass (on by default, 6 Hz): measured angles at 0.1° resolution give spurious second derivatives, so the
+spline is sampled on a fine uniform grid, its Fourier coefficients multiplied by the magnitude response of a
+2nd-order Butterworth filter applied forward and backward, |H(f)|² = 1 / (1 + (f/f_c)⁴) (zero phase; the
+clinical "4th-order zero-lag Butterworth"), and a periodic spline fitted again through the filtered grid. Because
+the signal is periodic, this *is* the filter applied to the infinitely repeated stride: no end effects, no padding.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.interpolate import CubicSpline
+
+from ..errors import InvalidInput
+
+__all__ = ["PeriodicHistory", "fit_periodic", "MIN_SAMPLES", "MAX_SAMPLES", "CLOSURE_WARNING_DEG"]
+
+MIN_SAMPLES = 20
+MAX_SAMPLES = 10_000
+CLOSURE_WARNING_DEG = 0.5
+_GRID = 512
+
+
+@dataclass
+class PeriodicHistory:
+    """A periodic fitted angle history θ(t) over one cycle of ``period_s`` (angles in rad)."""
+
+    spline: CubicSpline
+    period_s: float
+    closure_gap_rad: float
+    cutoff_hz: float | None
+
+    def __call__(self, t, nu: int = 0) -> np.ndarray:
+        return self.spline(np.mod(np.asarray(t, float), self.period_s), nu)
+
+    def shifted(self, fraction: float) -> "PeriodicHistory":
+        """The same history delayed by ``fraction`` of a cycle (the left side is the right shifted by ½)."""
+        sp, T = self.spline, self.period_s
+        shift = fraction * T
+        grid = np.linspace(0.0, T, _GRID + 1)
+        y = sp(np.mod(grid + shift, T))
+        y[-1] = y[0]
+        return PeriodicHistory(CubicSpline(grid, y, bc_type="periodic"), T, self.closure_gap_rad, self.cutoff_hz)
+
+
+def fit_periodic(values_rad, period_s: float, *, time_s=None, cutoff_hz: float | None = 6.0,
+                 name: str = "angle") -> PeriodicHistory:
+    """Fit a periodic history to samples spanning one full cycle (see the module docstring).
+
+    ``time_s``: sample times (strictly increasing, spanning exactly one period: last − first = ``period_s``);
+    default: uniform from 0 % to 100 % inclusive. ``cutoff_hz=None`` switches the low-pass off.
+    """
+    y = np.array(values_rad, dtype=float).reshape(-1)
+    n = y.size
+    if not MIN_SAMPLES <= n <= MAX_SAMPLES:
+        raise InvalidInput(name, f"needs {MIN_SAMPLES} to {MAX_SAMPLES} samples over the cycle, got {n}")
+    if not np.all(np.isfinite(y)):
+        raise InvalidInput(name, "must be finite (no NaN or infinity)")
+    if time_s is None:
+        x = np.linspace(0.0, period_s, n)
+    else:
+        x = np.array(time_s, dtype=float).reshape(-1)
+        if x.shape != (n,) or not np.all(np.isfinite(x)):
+            raise InvalidInput("time_s", f"must be {n} finite times, one per sample")
+        if np.any(np.diff(x) <= 0):
+            raise InvalidInput("time_s", "must be strictly increasing")
+        x = x - x[0]
+        if not np.isclose(x[-1], period_s, rtol=1e-9, atol=0):
+            raise InvalidInput("time_s", "must span exactly one gait cycle (last − first = cycle time)")
+        x[-1] = period_s
+    gap = float(y[-1] - y[0])
+    y = y.copy()
+    y[0] = y[-1] = 0.5 * (y[0] + y[-1])
+    sp = CubicSpline(x, y, bc_type="periodic")
+    if cutoff_hz is not None:
+        grid = np.linspace(0.0, period_s, _GRID, endpoint=False)
+        Y = np.fft.rfft(sp(grid))
+        f = np.fft.rfftfreq(_GRID, d=period_s / _GRID)
+        Y *= 1.0 / (1.0 + (f / cutoff_hz) ** 4)
+        yf = np.fft.irfft(Y, n=_GRID)
+        sp = CubicSpline(np.append(grid, period_s), np.append(yf, yf[0]), bc_type="periodic")
+    return PeriodicHistory(sp, period_s, gap, cutoff_hz)
