@@ -34,7 +34,21 @@ def test_shipped_lengths_equal_sourced_figure(shared_data):
     assert winter_length_fraction("shank") == pytest.approx(rows["leg_shank_knee_to_ankle"], abs=1e-12)
     assert winter_length_fraction("trunk") == pytest.approx(rows["trunk_hip_joint_to_shoulder_joint_vertical"], abs=1e-12)
     assert winter_length_fraction("hip_height") == rows["whole_leg_hip_to_floor"]
-    assert winter_length_fraction("foot") == rows["foot_length"]
+    assert winter_length_fraction("foot_length") == rows["foot_length"]
+
+
+def test_foot_to_shank_ratio_from_winter_markers(shared_data):
+    """The foot member's length ratio is the mean malleolus–fifth-metatarsal over epicondyle–malleolus distance of
+    Winter's Appendix A raw markers (4 significant digits)."""
+    import numpy as np
+    from gaitdyn.body.anthropometry import FOOT_TO_SHANK_RATIO
+    rows = _read(shared_data / "winter_appendix_a_walking/table_a1_raw_marker_coordinates_cm.csv")
+    xy = lambda r, m: np.array([float(r[f"{m}_x_cm"]), float(r[f"{m}_y_cm"])])    # noqa: E731
+    foot = np.mean([np.linalg.norm(xy(r, "ankle_lateral_malleolus") - xy(r, "fifth_metatarsal")) for r in rows])
+    shank = np.mean([np.linalg.norm(xy(r, "knee_femoral_lateral_epicondyle") - xy(r, "ankle_lateral_malleolus"))
+                     for r in rows])
+    assert FOOT_TO_SHANK_RATIO == pytest.approx(foot / shank, abs=5e-5)
+    assert winter_length_fraction("foot") == pytest.approx(0.2906 * 0.246, rel=1e-12)
 
 
 def test_reference_subject_ip_hat_by_hand():
@@ -73,8 +87,8 @@ def test_reference_subject_biped7_by_hand():
     assert (sh.mass_kg, sh.length_m, sh.com_from_proximal_m) == (pytest.approx(3.72), pytest.approx(0.4428),
                                                                    pytest.approx(0.1917324))
     assert sh.inertia_com_kg_m2 == pytest.approx(3.72 * (0.302 * 0.4428) ** 2, rel=1e-12)
-    assert (ft.mass_kg, ft.length_m, ft.com_from_proximal_m) == (pytest.approx(1.16), pytest.approx(0.2736),
-                                                                   pytest.approx(0.1368))
+    assert (ft.mass_kg, ft.length_m, ft.com_from_proximal_m) == (pytest.approx(1.16), pytest.approx(0.12867768),
+                                                                   pytest.approx(0.06433884))
     assert (tr.mass_kg, tr.length_m, tr.com_from_proximal_m) == (pytest.approx(54.24), pytest.approx(0.5184),
                                                                    pytest.approx(0.3245184))
 

@@ -38,9 +38,9 @@
   </joint>
   <link name="right_foot">
     <inertial>
-      <origin xyz="0 -0.1368 0" rpy="0 0 0"/>
+      <origin xyz="0 -0.064338839999999994 0" rpy="0 0 0"/>
       <mass value="1.1600000000000001"/>
-      <inertia ixx="0.019591937856" ixy="0" ixz="0" iyy="0.019591937856" iyz="0" izz="0.019591937856"/>
+      <inertia ixx="0.0043336282415419886" ixy="0" ixz="0" iyy="0.0043336282415419886" iyz="0" izz="0.0043336282415419886"/>
     </inertial>
   </link>
   <joint name="right_ankle" type="revolute">
@@ -80,9 +80,9 @@
   </joint>
   <link name="left_foot">
     <inertial>
-      <origin xyz="0 -0.1368 0" rpy="0 0 0"/>
+      <origin xyz="0 -0.064338839999999994 0" rpy="0 0 0"/>
       <mass value="1.1600000000000001"/>
-      <inertia ixx="0.019591937856" ixy="0" ixz="0" iyy="0.019591937856" iyz="0" izz="0.019591937856"/>
+      <inertia ixx="0.0043336282415419886" ixy="0" ixz="0" iyy="0.0043336282415419886" iyz="0" izz="0.0043336282415419886"/>
     </inertial>
   </link>
   <joint name="left_ankle" type="revolute">
@@ -96,12 +96,12 @@
   <joint name="right_instep_landmark" type="fixed">
     <parent link="right_foot"/>
     <child link="right_instep"/>
-    <origin xyz="0 -0.27360000000000001 0" rpy="0 0 0"/>
+    <origin xyz="0 -0.12867767999999999 0" rpy="0 0 0"/>
   </joint>
   <link name="left_instep"/>
   <joint name="left_instep_landmark" type="fixed">
     <parent link="left_foot"/>
     <child link="left_instep"/>
-    <origin xyz="0 -0.27360000000000001 0" rpy="0 0 0"/>
+    <origin xyz="0 -0.12867767999999999 0" rpy="0 0 0"/>
   </joint>
 </robot>

@@ -4,9 +4,9 @@
   <link name="ground"/>
   <link name="right_foot">
     <inertial>
-      <origin xyz="0 0.1368 0" rpy="0 0 0"/>
+      <origin xyz="0 0.064338839999999994 0" rpy="0 0 0"/>
       <mass value="1.1600000000000001"/>
-      <inertia ixx="0.019591937856" ixy="0" ixz="0" iyy="0.019591937856" iyz="0" izz="0.019591937856"/>
+      <inertia ixx="0.0043336282415419886" ixy="0" ixz="0" iyy="0.0043336282415419886" iyz="0" izz="0.0043336282415419886"/>
     </inertial>
   </link>
   <joint name="right_contact" type="revolute">
@@ -26,7 +26,7 @@
   <joint name="right_ankle" type="revolute">
     <parent link="right_foot"/>
     <child link="right_shank"/>
-    <origin xyz="0 0.27360000000000001 0" rpy="0 0 0"/>
+    <origin xyz="0 0.12867767999999999 0" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
     <limit lower="-6.2831853071795862" upper="6.2831853071795862" effort="100000" velocity="1000"/>
   </joint>
@@ -88,9 +88,9 @@
   </joint>
   <link name="left_foot">
     <inertial>
-      <origin xyz="0 -0.1368 0" rpy="0 0 0"/>
+      <origin xyz="0 -0.064338839999999994 0" rpy="0 0 0"/>
       <mass value="1.1600000000000001"/>
-      <inertia ixx="0.019591937856" ixy="0" ixz="0" iyy="0.019591937856" iyz="0" izz="0.019591937856"/>
+      <inertia ixx="0.0043336282415419886" ixy="0" ixz="0" iyy="0.0043336282415419886" iyz="0" izz="0.0043336282415419886"/>
     </inertial>
   </link>
   <joint name="left_ankle" type="revolute">
@@ -104,6 +104,6 @@
   <joint name="left_instep_landmark" type="fixed">
     <parent link="left_foot"/>
     <child link="left_instep"/>
-    <origin xyz="0 -0.27360000000000001 0" rpy="0 0 0"/>
+    <origin xyz="0 -0.12867767999999999 0" rpy="0 0 0"/>
   </joint>
 </robot>

@@ -14,7 +14,7 @@ from functools import lru_cache
 from importlib import resources
 
 __all__ = ["WinterRow", "winter_segment", "winter_length_fraction", "REFERENCE_HEIGHT_M", "REFERENCE_MASS_KG",
-           "G_SI", "G_FARRELL_SI", "FOOT_M", "LBF_N", "SLUG_KG"]
+           "G_SI", "G_FARRELL_SI", "FOOT_M", "LBF_N", "SLUG_KG", "FOOT_TO_SHANK_RATIO"]
 
 #: McGrath et al.'s reference subject (Method: "a person of 1.80 m height and 80 kg mass").
 REFERENCE_HEIGHT_M = 1.80
@@ -27,6 +27,13 @@ LBF_N = 4.4482216152605
 SLUG_KG = LBF_N / FOOT_M
 #: Farrell's INITC: GRAV = 32.2 ft/s²; member masses are WEIGHT/GRAV slugs. Kept exactly, in SI.
 G_FARRELL_SI = 32.2 * FOOT_M
+
+
+#: Ankle (lateral malleolus) to fifth-metatarsal distance over knee (femoral epicondyle) to ankle distance, mean of
+#: Winter's Appendix A markers (Table A.1, 106 frames: 0.1212 m / 0.4171 m). Fig. 4.1 gives only the heel-to-toe
+#: foot length (0.152 H); Table 4.1's foot segment runs from the malleolus to the metatarsal heads, and a rigid
+#: heel-to-toe lever from the ankle exaggerates push-off and slaving, so the foot member uses this ratio.
+FOOT_TO_SHANK_RATIO = 0.2906
 
 
 @dataclass(frozen=True)
@@ -74,7 +81,8 @@ def winter_length_fraction(name: str) -> float:
     ``thigh`` = hip − knee, ``shank`` = knee − ankle, ``trunk`` = shoulder − hip (greater trochanter to
     glenohumeral joint, the length Table 4.1's HAT row refers to), ``total_leg`` = hip − ankle (greater
     trochanter to malleolus, Table 4.1's total-leg length), ``hip_height`` = hip above the floor,
-    ``ankle_height``, ``foot`` = foot length.
+    ``ankle_height``, ``foot_length`` = Fig. 4.1's heel-to-toe length, ``foot`` = the foot member, ankle to
+    metatarsal heads (``FOOT_TO_SHANK_RATIO`` × shank, from Winter's Appendix A markers).
     """
     h = _lengths()
     hip, knee, ankle = h["hip_joint_greater_trochanter"], h["knee"], h["ankle"]
@@ -85,6 +93,7 @@ def winter_length_fraction(name: str) -> float:
         "total_leg": hip - ankle,
         "hip_height": hip,
         "ankle_height": ankle,
-        "foot": h["foot_length"],
+        "foot_length": h["foot_length"],
+        "foot": FOOT_TO_SHANK_RATIO * (knee - ankle),
     }
     return derived[name]

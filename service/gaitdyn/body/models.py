@@ -25,9 +25,9 @@ Models
 Presets
 -------
 ``winter``  Winter (2009) Table 4.1 fractions × body mass; Fig. 4.1 lengths × height. biped7 uses foot (0.0145 M,
-            foot length 0.152 H — Fig. 4.1 heel-to-toe length, since Farrell ignores the ankle-to-heel distance;
-            COM 0.5, ρ 0.475), shank (0.0465 M, 0.246 H), thigh (0.100 M, 0.245 H), trunk = HAT row (0.678 M,
-            0.288 H). The ankle height (0.039 H) is not represented: as in Farrell's model the ankle sits on the
+            ankle to metatarsal heads as Table 4.1 defines the segment: 0.2906 × shank = 0.0715 H, the ratio of
+            Winter's own Appendix A markers, since Fig. 4.1 gives only the heel-to-toe length; COM 0.5, ρ 0.475),
+            shank (0.0465 M, 0.246 H), thigh (0.100 M, 0.245 H), trunk = HAT row (0.678 M, 0.288 H). The ankle height (0.039 H) is not represented: as in Farrell's model the ankle sits on the
             floor when the foot is flat. g = 9.81 m/s².
 ``farrell`` Farrell's INITC: lengths 0.5, 2, 1.5, 2.5, 1.5, 2, 0.5 ft; weights 3, 5, 12, 140, 12, 5, 3 lb; uniform
             rods (I = m l²/12, COM at mid-length); masses WEIGHT/GRAV with GRAV = 32.2 ft/s², converted exactly
@@ -113,7 +113,9 @@ def _winter_biped(h: float, m: float) -> dict[str, _Template]:
             out[f"{side}_{key}"] = _Template(f"{side}_{key}", w.mass_fraction * m,
                                              winter_length_fraction(length_key) * h, w.com_from_proximal_fraction,
                                              w.radius_of_gyration_fraction, prox, dist, True,
-                                             f"Winter Table 4.1 {row}; length Fig. 4.1")
+                                             f"Winter Table 4.1 {row}; length " +
+                                             ("0.2906 × shank (Winter Appendix A markers)" if key == "foot"
+                                              else "Fig. 4.1"))
     w = winter_segment("HAT_head_arms_trunk")
     out["trunk"] = _Template("trunk", w.mass_fraction * m, winter_length_fraction("trunk") * h,
                              w.com_from_proximal_fraction, w.radius_of_gyration_fraction, "hip", "shoulder", False,

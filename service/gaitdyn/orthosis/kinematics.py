@@ -1,0 +1,191 @@
+"""Gait-cycle kinematics of the 7-member model from clinical angle histories.
+
+Segment angles (Farrell, Appendix A): β4 = trunk tilt (backward lean +), β3 = β4 + right hip flexion,
+β2 = β3 − right knee flexion, β5/β6 likewise for the left leg (default: the right side shifted by half a cycle),
+feet β1 = β2 + 90° + ankle dorsiflexion (β7 from β6 on the left) when ankle angles are given, else slaved as in
+Farrell's BSOLU: during double support the longer leg's foot is flat and the other foot's angle makes both hips
+the same height above the floor; during single support the foot angles move between those boundary values by
+Farrell's piecewise-quadratic law (zero rate at both ends). Every history is a periodic cubic spline
+(``gaitdyn.orthosis.periodic``), so angles, rates and accelerations are continuous across the cycle boundary.
+"""
+
+from __future__ import annotations
+
+import csv
+from dataclasses import dataclass, field
+from functools import lru_cache
+from importlib import resources
+
+import numpy as np
+from scipy.interpolate import CubicSpline
+
+from ..errors import InvalidInput
+from .periodic import CLOSURE_WARNING_DEG, PeriodicHistory, fit_periodic
+
+__all__ = ["ClinicalKinematics", "CycleKinematics", "cycle_kinematics", "winter_stride", "WINTER_STRIDE_TIME_S",
+           "WINTER_MASS_KG"]
+
+PI2 = np.pi / 2
+WINTER_STRIDE_TIME_S = 69 / 69.9
+WINTER_MASS_KG = 56.7
+
+
+@dataclass(frozen=True)
+class ClinicalKinematics:
+    """Angle histories over one gait cycle from right initial contact, degrees, clinical signs (flexion +,
+    dorsiflexion +). ``time_s``: sample times spanning exactly one cycle; default uniform 0–100 % inclusive.
+    ``trunk_tilt_deg``: a constant (backward lean +) or one value per sample."""
+
+    hip_flexion_deg: tuple
+    knee_flexion_deg: tuple
+    ankle_dorsiflexion_deg: tuple | None = None
+    left_hip_flexion_deg: tuple | None = None
+    left_knee_flexion_deg: tuple | None = None
+    left_ankle_dorsiflexion_deg: tuple | None = None
+    trunk_tilt_deg: float | tuple = 0.0
+    time_s: tuple | None = None
+    source: str = "given"
+
+
+@lru_cache(maxsize=1)
+def winter_stride() -> ClinicalKinematics:
+    """Winter's Appendix A stride (``data/SOURCES.md``): hip, knee, ankle and trunk angles, 70 samples."""
+    text = resources.files("gaitdyn.orthosis").joinpath("data/winter_appendix_a_stride.csv").read_text("utf-8")
+    rows = list(csv.DictReader(text.splitlines()))
+    col = lambda k: tuple(float(r[k]) for r in rows)    # noqa: E731
+    return ClinicalKinematics(col("hip_flexion_deg"), col("knee_flexion_deg"), col("ankle_dorsiflexion_deg"),
+                              trunk_tilt_deg=col("trunk_tilt_deg_backward_positive"),
+                              source="Winter (2009) Appendix A, frames 28–97 (right heel contact to heel contact)")
+
+
+@dataclass
+class CycleKinematics:
+    """Segment angles β (n, 7) [rad], rates ω and accelerations ω̇ on the grid ``t`` (n,) [s] over one cycle
+    (members in Farrell's order: right foot, right shank, right thigh, trunk, left thigh, left shank, left foot),
+    with the clinical angles and rates they came from."""
+
+    period_s: float
+    t: np.ndarray
+    beta: np.ndarray
+    omega: np.ndarray
+    wdot: np.ndarray
+    clinical: dict = field(default_factory=dict)          # name → (angle, rate) arrays [rad, rad/s]
+    closure_gaps_deg: dict = field(default_factory=dict)
+    cutoff_hz: float | None = None
+    feet: str = "given"
+    warnings: list = field(default_factory=list)
+
+
+def _hist(values_deg, period_s, time_s, cutoff_hz, name, warnings, gaps):
+    h = fit_periodic(np.radians(np.asarray(values_deg, float)), period_s, time_s=time_s, cutoff_hz=cutoff_hz,
+                     name=name)
+    gap = float(np.degrees(h.closure_gap_rad))
+    gaps[name] = gap
+    if abs(gap) > CLOSURE_WARNING_DEG:
+        warnings.append(f"{name}: first and last samples differ by {gap:.2f}° (closure gap); both ends were set to "
+                        "their mean before the periodic fit")
+    return h
+
+
+def cycle_kinematics(kin: ClinicalKinematics, period_s: float, t: np.ndarray, *, cutoff_hz: float | None = 6.0,
+                     leg_lengths=None, double_support_percent: float = 12.0) -> CycleKinematics:
+    """Evaluate the model's segment kinematics at times ``t`` (within one cycle).
+
+    ``leg_lengths``: (foot, shank, thigh) per side, needed only to slave the feet when no ankle angles are given.
+    """
+    warnings: list[str] = []
+    gaps: dict[str, float] = {}
+    n_in = len(kin.hip_flexion_deg)
+    for name in ("knee_flexion_deg", "ankle_dorsiflexion_deg", "left_hip_flexion_deg", "left_knee_flexion_deg",
+                 "left_ankle_dorsiflexion_deg"):
+        v = getattr(kin, name)
+        if v is not None and len(v) != n_in:
+            raise InvalidInput(f"kinematics.{name}", f"must have {n_in} samples like hip_flexion_deg, got {len(v)}")
+    if kin.time_s is not None and len(kin.time_s) != n_in:
+        raise InvalidInput("kinematics.time_s", f"must have {n_in} samples like hip_flexion_deg")
+    H = lambda vals, nm: _hist(vals, period_s, kin.time_s, cutoff_hz, nm, warnings, gaps)    # noqa: E731
+    hip_r, knee_r = H(kin.hip_flexion_deg, "hip_flexion_deg"), H(kin.knee_flexion_deg, "knee_flexion_deg")
+    hip_l = H(kin.left_hip_flexion_deg, "left_hip_flexion_deg") if kin.left_hip_flexion_deg else hip_r.shifted(0.5)
+    knee_l = (H(kin.left_knee_flexion_deg, "left_knee_flexion_deg") if kin.left_knee_flexion_deg
+              else knee_r.shifted(0.5))
+    ank_r = H(kin.ankle_dorsiflexion_deg, "ankle_dorsiflexion_deg") if kin.ankle_dorsiflexion_deg else None
+    if kin.left_ankle_dorsiflexion_deg:
+        ank_l = H(kin.left_ankle_dorsiflexion_deg, "left_ankle_dorsiflexion_deg")
+    else:
+        ank_l = ank_r.shifted(0.5) if ank_r is not None else None
+    if isinstance(kin.trunk_tilt_deg, (int, float)):
+        c = float(np.radians(kin.trunk_tilt_deg))
+        trunk = (lambda tt, nu=0, c=c: np.full(np.shape(tt), c if nu == 0 else 0.0))
+    else:
+        if len(kin.trunk_tilt_deg) != n_in:
+            raise InvalidInput("kinematics.trunk_tilt_deg", f"must be one number or {n_in} samples")
+        trunk = H(kin.trunk_tilt_deg, "trunk_tilt_deg")
+
+    n = len(t)
+    beta, omega, wdot = np.zeros((n, 7)), np.zeros((n, 7)), np.zeros((n, 7))
+    for nu, arr in ((0, beta), (1, omega), (2, wdot)):
+        arr[:, 3] = trunk(t, nu)
+        arr[:, 2] = arr[:, 3] + hip_r(t, nu)
+        arr[:, 1] = arr[:, 2] - knee_r(t, nu)
+        arr[:, 4] = arr[:, 3] + hip_l(t, nu)
+        arr[:, 5] = arr[:, 4] - knee_l(t, nu)
+        if ank_r is not None:
+            arr[:, 0] = arr[:, 1] + ank_r(t, nu) + (PI2 if nu == 0 else 0.0)
+            arr[:, 6] = arr[:, 5] + ank_l(t, nu) + (PI2 if nu == 0 else 0.0)
+    feet = "given"
+    if ank_r is None:
+        if leg_lengths is None:
+            raise InvalidInput("kinematics.ankle_dorsiflexion_deg", "needed (or leg lengths to slave the feet)")
+        b1, b7 = _slaved_feet(hip_r, knee_r, hip_l, knee_l, trunk, period_s, leg_lengths, double_support_percent)
+        for nu, arr in ((0, beta), (1, omega), (2, wdot)):
+            arr[:, 0], arr[:, 6] = b1(t, nu), b7(t, nu)
+        feet = f"slaved (Farrell's BSOLU rule, double support {double_support_percent:g} % after each heel contact)"
+    clinical = {
+        "right_hip_flexion": (hip_r(t), hip_r(t, 1)), "right_knee_flexion": (knee_r(t), knee_r(t, 1)),
+        "left_hip_flexion": (hip_l(t), hip_l(t, 1)), "left_knee_flexion": (knee_l(t), knee_l(t, 1)),
+        "right_ankle_dorsiflexion": (beta[:, 0] - beta[:, 1] - PI2, omega[:, 0] - omega[:, 1]),
+        "left_ankle_dorsiflexion": (beta[:, 6] - beta[:, 5] - PI2, omega[:, 6] - omega[:, 5]),
+    }
+    return CycleKinematics(period_s, np.asarray(t, float), beta, omega, wdot, clinical, gaps, cutoff_hz, feet, warnings)
+
+
+def _slaved_feet(hip_r, knee_r, hip_l, knee_l, trunk, T, lengths, ds_pct):
+    """Foot angles by Farrell's rule on a fine grid, returned as periodic splines (value, rate, acceleration)."""
+    (lf_r, ls_r, lt_r), (lf_l, ls_l, lt_l) = lengths
+    N = 400
+    tt = np.linspace(0.0, T, N, endpoint=False)
+    b4 = trunk(tt)
+    b3, b5 = b4 + hip_r(tt), b4 + hip_l(tt)
+    b2, b6 = b3 - knee_r(tt), b5 - knee_l(tt)
+    h_r = lt_r * np.cos(b3) + ls_r * np.cos(b2)
+    h_l = lt_l * np.cos(b5) + ls_l * np.cos(b6)
+    pct = 100.0 * tt / T
+    ds1, ds2 = pct < ds_pct, (pct >= 50.0) & (pct < 50.0 + ds_pct)
+    b1, b7 = np.full(N, PI2), np.full(N, PI2)
+    for sel, lead_is_right in ((ds1, True), (ds2, False)):
+        diff = (h_r - h_l) if lead_is_right else (h_l - h_r)
+        cb = diff[sel] / (lf_r if lead_is_right else lf_l)
+        if np.any(np.abs(cb) > 1.0):
+            k = int(np.flatnonzero(sel)[np.argmax(np.abs(cb))])
+            raise InvalidInput("kinematics", f"impossible foot slaving at {pct[k]:.1f} % of the cycle: the legs' "
+                                             f"heights differ by more than a foot length (ACOS argument "
+                                             f"{cb[np.argmax(np.abs(cb))]:.3f}); give ankle angles instead")
+        ang = np.arccos(np.abs(cb))
+        lead, trail = (b1, b7) if lead_is_right else (b7, b1)
+        lead[sel] = np.where(cb >= 0, PI2, ang)
+        trail[sel] = np.where(cb >= 0, ang, PI2)
+    # single support: stance foot from flat to its push-off angle, swing foot from its lift-off angle to flat
+    i_ds1_end = int(np.flatnonzero(ds1)[-1])
+    i_ds2_end = int(np.flatnonzero(ds2)[-1])
+    bini_r, bfin_l = b1[np.flatnonzero(ds2)[0]], b7[i_ds1_end]     # right push-off start, left lift-off angle
+    bini_l, bfin_r = b7[np.flatnonzero(ds1)[0]], b1[i_ds2_end]
+    for lo, hi, st, sw, bini, bfin in ((ds_pct, 50.0, b1, b7, bini_r, bfin_l),
+                                       (50.0 + ds_pct, 100.0, b7, b1, bini_l, bfin_r)):
+        sel = (pct >= lo) & (pct < hi)
+        s = (pct[sel] - lo) / (hi - lo)
+        ramp = np.where(s < 0.5, 2 * s ** 2, 1 - 2 * (1 - s) ** 2)   # Farrell's piecewise quadratic
+        st[sel] = PI2 + (bini - PI2) * ramp
+        sw[sel] = bfin + (PI2 - bfin) * ramp
+    mk = lambda y: PeriodicHistory(CubicSpline(np.append(tt, T), np.append(y, y[0]), bc_type="periodic"), T, 0.0,  # noqa: E731
+                                   None)
+    return mk(b1), mk(b7)
