@@ -14,7 +14,8 @@ from functools import lru_cache
 from importlib import resources
 
 __all__ = ["WinterRow", "winter_segment", "winter_length_fraction", "REFERENCE_HEIGHT_M", "REFERENCE_MASS_KG",
-           "G_SI", "G_FARRELL_SI", "FOOT_M", "LBF_N", "SLUG_KG", "FOOT_TO_SHANK_RATIO"]
+           "G_SI", "G_FARRELL_SI", "FOOT_M", "LBF_N", "SLUG_KG", "FOOT_TO_SHANK_RATIO",
+           "HEEL_FRACTION_OF_FOOT", "TOE_FRACTION_OF_FOOT"]
 
 #: McGrath et al.'s reference subject (Method: "a person of 1.80 m height and 80 kg mass").
 REFERENCE_HEIGHT_M = 1.80
@@ -34,6 +35,10 @@ G_FARRELL_SI = 32.2 * FOOT_M
 #: foot length (0.152 H); Table 4.1's foot segment runs from the malleolus to the metatarsal heads, and a rigid
 #: heel-to-toe lever from the ankle exaggerates push-off and slaving, so the foot member uses this ratio.
 FOOT_TO_SHANK_RATIO = 0.2906
+#: The foot's support on the floor along the ankle→metatarsal axis, as fractions of that length from the ankle:
+#: the heel marker projects 0.1539 behind the ankle and the toe marker 1.3954 ahead (Winter Appendix A, mean).
+HEEL_FRACTION_OF_FOOT = 0.1539
+TOE_FRACTION_OF_FOOT = 1.3954
 
 
 @dataclass(frozen=True)

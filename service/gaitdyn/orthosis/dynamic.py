@@ -1,10 +1,10 @@
 """``method="dynamic"``: whole-body floating-base inverse dynamics of the 7-member model for motor sizing.
 
 1. Base motion. The prescribed angles fix every segment relative to the hip; the hip's own motion follows from the
-   feet: the loaded foot's contact point (its lower end: the instep when the heel is up, the ankle/heel when the toe
-   is up) does not slip. With w(t) the right foot's share of the load (1 in right single support, 0 in left,
-   a smooth C¹ transition ``3s² − 2s³`` across each double support), the hip velocity is the w-weighted blend of
-   the velocities each foot implies, and the hip height the blend of the heights each foot implies.
+   stance foot, which rolls without slipping (``_contacts``: a roll-over arc on the shank by default, or pivoting
+   about the heel or toe). In double support the two feet rarely agree, so the hip height and forward velocity are
+   bridged smoothly from one single support to the next. w(t) is the right foot's share of the load (1 in right
+   single support, 0 in left, a C¹ transition ``3s² − 2s³`` across each double support).
 2. Total ground reaction. RNEA of the free body (no external force) gives the wrench the world must supply at the
    base; its force is the GRF (equal to m a_com − m g⃗, checked) and its moment fixes the centre of pressure
    (COP) in single support: x_cop = M_O / F_y for a force on the floor (y = 0).
@@ -34,13 +34,15 @@ import pinocchio as pin
 from scipy.interpolate import CubicSpline
 from scipy.optimize import minimize
 
+from ..body.anthropometry import HEEL_FRACTION_OF_FOOT, TOE_FRACTION_OF_FOOT
 from ..dynamics import GaitModel, inverse_dynamics
 from ..errors import InvalidInput
 from .kinematics import CycleKinematics
 
-__all__ = ["DynamicResult", "run_dynamic", "DOUBLE_SUPPORT_RULES"]
+__all__ = ["DynamicResult", "run_dynamic", "DOUBLE_SUPPORT_RULES", "CONTACT_MODELS"]
 
 DOUBLE_SUPPORT_RULES = ("smooth_transition", "min_torque", "measured")
+CONTACT_MODELS = ("rollover", "foot_ends")
 MEMBERS = ("right_foot", "right_shank", "right_thigh", "trunk", "left_thigh", "left_shank", "left_foot")
 HINGE_OF = {"right_hip": (2, 3), "right_knee": (1, 2), "right_ankle": (0, 1),
             "left_hip": (4, 3), "left_knee": (5, 4), "left_ankle": (6, 5)}   # (child, parent) member indices
@@ -145,41 +147,50 @@ def _periodic_lowpass(t, T, y, cutoff_hz):
     return np.append(out, out[0]) if closed else out
 
 
-def _chain(beta, L, sole):
-    """Points relative to the hip (n, 2): each foot's heel and toe on the sole, which runs parallel to the foot
-    member (ankle → instep) at ``sole`` below it (the ankle height), from under the ankle to under the instep."""
-    u = np.stack([-np.sin(beta), np.cos(beta)], axis=2)         # (n, 7, 2)
-    P = {}
-    for side, (th, sh, ft) in (("right", (2, 1, 0)), ("left", (4, 5, 6))):
-        knee = -L[th] * u[:, th]
-        ankle = knee - L[sh] * u[:, sh]
-        instep = ankle - L[ft] * u[:, ft]
-        down = np.stack([-u[:, ft, 1], u[:, ft, 0]], axis=1)   # u rotated by +90°: points down when the foot is flat
-        P[side] = (ankle + sole * down, instep + sole * down, ankle)
-    return P
+def _contacts(beta, omega, L, model: str, radius_fraction: float):
+    """Per side: the hip-relative position and velocity of the stance contact point (a material point at rest on
+    the floor when that foot is loaded), and the heel/toe/ankle positions bounding the foot's support.
 
-
-def _chain_rates(beta, omega, L, sole):
-    """Velocities relative to the hip of the heel and toe points of ``_chain`` (d/dt u = ω (−cos β, −sin β))."""
+    ``rollover``: the shank-ankle-foot rolls on a circular arc fixed to the shank (radius R = ``radius_fraction`` ×
+    thigh+shank length, centre C on the shank axis R above the ankle; the roll-over shapes of Hansen et al. 2004
+    are arcs of about 0.3 leg lengths). Rolling without slip: the contact is the arc point below C, whose material
+    velocity is v_C + ω_shank R x̂. ``foot_ends``: the foot pivots about its heel or toe end, whichever is lower.
+    The support runs from the heel (0.154 foot lengths behind the ankle) to the toe (1.395 ahead), along the
+    ankle→metatarsal axis (Winter's Appendix A markers).
+    """
+    u = np.stack([-np.sin(beta), np.cos(beta)], axis=2)                         # (n, 7, 2)
     du = np.stack([-np.cos(beta), -np.sin(beta)], axis=2) * omega[:, :, None]     # u̇
-    V = {}
+    out = {}
     for side, (th, sh, ft) in (("right", (2, 1, 0)), ("left", (4, 5, 6))):
-        kv = -L[th] * du[:, th]
-        av = kv - L[sh] * du[:, sh]
-        iv = av - L[ft] * du[:, ft]
-        ddown = np.stack([-du[:, ft, 1], du[:, ft, 0]], axis=1)
-        V[side] = (av + sole * ddown, iv + sole * ddown)
-    return V
+        knee, knee_v = -L[th] * u[:, th], -L[th] * du[:, th]
+        ankle, ankle_v = knee - L[sh] * u[:, sh], knee_v - L[sh] * du[:, sh]
+        heel = ankle + HEEL_FRACTION_OF_FOOT * L[ft] * u[:, ft]
+        toe = ankle - TOE_FRACTION_OF_FOOT * L[ft] * u[:, ft]
+        if model == "rollover":
+            R = radius_fraction * (L[th] + L[sh])
+            c, c_v = ankle + R * u[:, sh], ankle_v + R * du[:, sh]
+            contact = c - np.array([0.0, R])
+            contact_v = c_v + np.stack([R * omega[:, sh], np.zeros(len(beta))], axis=1)
+        else:
+            heel_v = ankle_v + HEEL_FRACTION_OF_FOOT * L[ft] * du[:, ft]
+            toe_v = ankle_v - TOE_FRACTION_OF_FOOT * L[ft] * du[:, ft]
+            heel_low = (heel[:, 1] <= toe[:, 1])[:, None]
+            contact, contact_v = np.where(heel_low, heel, toe), np.where(heel_low, heel_v, toe_v)
+        out[side] = dict(contact=contact, contact_v=contact_v, heel=heel, toe=toe, ankle=ankle)
+    return out
 
 
 def run_dynamic(gm: GaitModel, ck: CycleKinematics, *, rule: str = "smooth_transition",
                 double_support_percent: float = 12.0, friction_coefficient: float = 0.8,
                 measured_grf: dict | None = None, ground_slope_rad: float = 0.0,
-                base_cutoff_hz: float | None = 6.0, ankle_height_m: float = 0.0) -> DynamicResult:
+                base_cutoff_hz: float | None = 6.0, contact_model: str = "rollover",
+                rollover_radius_fraction: float = 0.3) -> DynamicResult:
     if rule not in DOUBLE_SUPPORT_RULES:
         raise InvalidInput("double_support", f"must be one of {', '.join(DOUBLE_SUPPORT_RULES)}")
     if gm.name != "biped7_floating":
         raise InvalidInput("model", "the dynamic method runs on the biped7_floating model")
+    if contact_model not in CONTACT_MODELS:
+        raise InvalidInput("contact_model", f"must be one of {', '.join(CONTACT_MODELS)}")
     b = gm.body
     L = np.array([b.segment(nm).length_m for nm in MEMBERS])
     T, t = ck.period_s, ck.t
@@ -190,15 +201,10 @@ def run_dynamic(gm: GaitModel, ck: CycleKinematics, *, rule: str = "smooth_trans
     omega, wdot = ck.omega, ck.wdot
 
     # ---- 1. base motion from the loaded foot's non-slipping contact point
-    P, V = _chain(beta, L, ankle_height_m), _chain_rates(beta, omega, L, ankle_height_m)
+    geo = _contacts(beta, omega, L, contact_model, rollover_radius_fraction)
     w, dw_dpct, ds = load_share(pct, double_support_percent)
-    contact, contact_v = {}, {}
-    for side, foot in (("right", 0), ("left", 6)):
-        heel, toe, _ = P[side]
-        hv, tv = V[side]
-        heel_down = beta[:, foot] > np.pi / 2          # toe up: the heel end of the sole is the lower one
-        contact[side] = np.where(heel_down[:, None], heel, toe)
-        contact_v[side] = np.where(heel_down[:, None], hv, tv)
+    contact = {side: geo[side]["contact"] for side in geo}
+    contact_v = {side: geo[side]["contact_v"] for side in geo}
     # In single support the hip is where the stance foot's fixed contact point puts it. In double support the two
     # feet rarely agree (angles and segment lengths do not close the loop exactly), so the hip height is bridged by
     # a quintic (C² at both ends) from the last single-support state to the next, and the forward velocity by a
@@ -257,12 +263,12 @@ def run_dynamic(gm: GaitModel, ck: CycleKinematics, *, rule: str = "smooth_trans
 
     # floor geometry of each foot: world x of the contact point, ankle/heel and instep/toe ends
     feet = {}
-    for side, foot in (("right", 0), ("left", 6)):
-        heel, toe, ankle = P[side]
+    for side in ("right", "left"):
+        g_ = geo[side]
         cx = hip[:, 0] + contact[side][:, 0]
-        hx, tx = hip[:, 0] + heel[:, 0], hip[:, 0] + toe[:, 0]
+        hx, tx = hip[:, 0] + g_["heel"][:, 0], hip[:, 0] + g_["toe"][:, 0]
         feet[side] = {"contact_x": cx, "heel_x": np.minimum(hx, tx), "toe_x": np.maximum(hx, tx),
-                      "ankle_x": hip[:, 0] + ankle[:, 0]}
+                      "ankle_x": hip[:, 0] + g_["ankle"][:, 0]}
 
     # ---- 3. split between the feet
     warnings: list[str] = []

@@ -47,15 +47,28 @@ class ClinicalKinematics:
     source: str = "given"
 
 
-@lru_cache(maxsize=1)
-def winter_stride() -> ClinicalKinematics:
-    """Winter's Appendix A stride (``data/SOURCES.md``): hip, knee, ankle and trunk angles, 70 samples."""
+@lru_cache(maxsize=2)
+def winter_stride(trunk: str = "mean") -> ClinicalKinematics:
+    """Winter's Appendix A stride (``data/SOURCES.md``): hip, knee, ankle and trunk angles, 70 samples.
+
+    ``trunk="mean"`` (default): the trunk is held at the stride's mean ½HAT tilt and the hip angles are rebased so
+    every thigh keeps its measured absolute angle (hip' = hip + tilt − mean tilt). Winter's ½HAT line runs from the
+    greater-trochanter marker, which moves with the femur, to the rib cage: it swings ±9° once per stride, which no
+    trunk does, and shifting the right hip angle by half a cycle against that line to make the left leg (the
+    default left side) makes the two legs' absolute angles differ by up to 18°. ``trunk="as_published"`` returns
+    the tabulated values unchanged."""
     text = resources.files("gaitdyn.orthosis").joinpath("data/winter_appendix_a_stride.csv").read_text("utf-8")
     rows = list(csv.DictReader(text.splitlines()))
     col = lambda k: tuple(float(r[k]) for r in rows)    # noqa: E731
-    return ClinicalKinematics(col("hip_flexion_deg"), col("knee_flexion_deg"), col("ankle_dorsiflexion_deg"),
-                              trunk_tilt_deg=col("trunk_tilt_deg_backward_positive"),
-                              source="Winter (2009) Appendix A, frames 28–97 (right heel contact to heel contact)")
+    tilt = col("trunk_tilt_deg_backward_positive")
+    src = "Winter (2009) Appendix A, frames 28–97 (right heel contact to heel contact)"
+    if trunk == "as_published":
+        return ClinicalKinematics(col("hip_flexion_deg"), col("knee_flexion_deg"), col("ankle_dorsiflexion_deg"),
+                                  trunk_tilt_deg=tilt, source=src)
+    mean = float(np.mean(tilt[:-1]))
+    hip = tuple(h + (b - mean) for h, b in zip(col("hip_flexion_deg"), tilt))
+    return ClinicalKinematics(hip, col("knee_flexion_deg"), col("ankle_dorsiflexion_deg"), trunk_tilt_deg=mean,
+                              source=src + f"; trunk held at its mean tilt {mean:.2f}° with thigh angles kept")
 
 
 @dataclass
