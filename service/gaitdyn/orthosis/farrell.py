@@ -24,8 +24,12 @@ F1 restoring     the total restoring force R on *both* feet in P F, f R and (1 �
                  double support 2 the rear foot is member 1 — an inference; in single support the stance foot
                  carries all of R)
 F2 fraceq        the listing's weight-fraction balance (trunk left out, lever arms |L sin β|, OCR repairs
-                 WDOT→WEIGHT ×2 and one parenthesis) | the exact moment balance about the right contact, trunk
-                 included, true lever arms (inference; with the split forces it makes ε = 0 in double support)
+                 WDOT→WEIGHT ×2 and one parenthesis) | the exact moment balance about the base foot's contact,
+                 trunk included, true lever arms (inference; with the split forces it makes ε = 0 in double
+                 support)
+Generalisation: the COM accelerations of Eq A-4/A-5 use each member's COM fraction (½ for Farrell's uniform rods,
+Winter's fractions for the winter preset); the listing's FRACEQ keeps its rod formulas (an approximation off the
+farrell preset, where ``fraceq="exact"`` is the consistent choice).
 Fixed (listing only): 100 samples per cycle; double support at samples 1–11 and 51–61 (the text's "12 % of the
 first half-cycle" is 10 % in the listing); sample 1 is a right flat-foot strike; FSOLU runs twice per sample and
 the base foot (Eq A-4 or A-5) is chosen from the provisional weight fraction (> 0.5 or sample ≤ 2 → right);
@@ -168,18 +172,19 @@ def _bsolu(hip, knee, L, beta4, opt: FarrellOptions):
     return beta, cosb
 
 
-def _d2r(Z, right_base: bool) -> np.ndarray:
-    """COM accelerations (2, 7) from Z_j = L_j ü_j by Eq A-4 (bottom of member 1 fixed) or A-5 (member 7);
-    for uniform rods (COM at mid-length), as the listing."""
+def _d2r(Z, right_base: bool, k=None) -> np.ndarray:
+    """COM accelerations (2, 7) from Z_j = L_j ü_j by Eq A-4 (bottom of member 1 fixed) or A-5 (member 7), with
+    each COM at the fraction k_j = c_j / L_j of its member from the lower end (the listing's ½ for uniform rods)."""
+    k = np.full(7, 0.5) if k is None else k
     z = [Z[:, j] for j in range(7)]
     if right_base:
         s1, s2, s3 = z[0], z[0] + z[1], z[0] + z[1] + z[2]
-        cols = [0.5 * z[0], s1 + 0.5 * z[1], s2 + 0.5 * z[2], s3 + 0.5 * z[3], s3 - 0.5 * z[4],
-                s3 - z[4] - 0.5 * z[5], s3 - z[4] - z[5] - 0.5 * z[6]]
+        cols = [k[0] * z[0], s1 + k[1] * z[1], s2 + k[2] * z[2], s3 + k[3] * z[3], s3 - (1 - k[4]) * z[4],
+                s3 - z[4] - (1 - k[5]) * z[5], s3 - z[4] - z[5] - (1 - k[6]) * z[6]]
     else:
         s = z[6] + z[5] + z[4]
-        cols = [s - z[2] - z[1] - 0.5 * z[0], s - z[2] - 0.5 * z[1], s - 0.5 * z[2], s + 0.5 * z[3],
-                z[6] + z[5] + 0.5 * z[4], z[6] + 0.5 * z[5], 0.5 * z[6]]
+        cols = [s - z[2] - z[1] - (1 - k[0]) * z[0], s - z[2] - (1 - k[1]) * z[1], s - (1 - k[2]) * z[2],
+                s + k[3] * z[3], z[6] + z[5] + k[4] * z[4], z[6] + k[5] * z[5], k[6] * z[6]]
     return np.stack(cols, axis=1)
 
 
@@ -224,15 +229,37 @@ def _positions(b, L, c_low):
     return dict(u=u, hip=hip, instep_r=np.zeros(2), instep_l=instep_l, com=com)
 
 
-def _fraceq_exact(b, om, wd, L, m, c_low, I, g, Ry, right_base_acc, pts1, pts7):
-    """Moment balance about the right contact O (trunk included, true lever arms):
-    f = (Ḣ_O + g Σ m_i x_i − x_7 R_y) / ((x_1 − x_7) R_y), with x_1, x_7 the two contact abscissas."""
-    P = _positions(b, L, c_low)
-    a = right_base_acc                               # (2, 7) COM accelerations with the right base
-    r = P["com"]
-    H = np.sum(I * wd) + np.sum(m * (r[:, 0] * a[1] - r[:, 1] * a[0]))
-    x1, x7 = pts1[0], pts7[0]
-    return (H + g * np.sum(m * r[:, 0]) - x7 * Ry) / ((x1 - x7) * Ry)
+def _split_forces(NP: int, f: float, R: np.ndarray, zeta: float) -> tuple[np.ndarray, np.ndarray]:
+    """Eq 2, 3 and B-23 (the text's reading): vertical force split by f; in double support the rear foot pushes
+    back with friction ζ and the front foot takes the rest of R_x (rear = member 7 in double support 1 and, by
+    inference, member 1 in double support 2); in single support the stance foot carries all of R."""
+    if NP < 12 or 51 <= NP < 62:
+        r1y, r7y = f * R[1], (1 - f) * R[1]
+        if NP < 12:
+            r7x = zeta * r7y
+            return np.array([R[0] - r7x, r1y]), np.array([r7x, r7y])
+        r1x = zeta * r1y
+        return np.array([r1x, r1y]), np.array([R[0] - r1x, r7y])
+    if NP < 51:
+        return R.copy(), np.zeros(2)
+    return np.zeros(2), R.copy()
+
+
+def _fraceq_exact(NP, b, wd, L, m, c_low, I, g, R, zeta, acc, O, pts1, pts7):
+    """f from the moment balance about the base foot's fixed contact O (trunk included, true lever arms, the text's
+    force split): Σ I_i ω̇_i + m_i ((r_i − O) × a_i)_z = Σ m_i ((r_i − O) × g⃗)_z + Σ_feet ((p − O) × ρ(f))_z, which is
+    linear in f; ``acc`` (2, 7) are the COM accelerations of the same base sequence (Eq A-4 or A-5)."""
+    r = _positions(b, L, c_low)["com"] - O
+    H = np.sum(I * wd) + np.sum(m * (r[:, 0] * acc[1] - r[:, 1] * acc[0]))
+    Mg = -g * np.sum(m * r[:, 0])
+    d1, d7 = pts1 - O, pts7 - O
+
+    def moment(f):
+        r1, r7 = _split_forces(NP, f, R, zeta)
+        return d1[0] * r1[1] - d1[1] * r1[0] + d7[0] * r7[1] - d7[1] * r7[0]
+
+    m0, m1 = moment(0.0), moment(1.0)
+    return (H - Mg - m0) / (m1 - m0)
 
 
 def run_farrell(gm: GaitModel, hip_rad: np.ndarray, knee_rad: np.ndarray, cycles_per_min: float,
@@ -249,6 +276,7 @@ def run_farrell(gm: GaitModel, hip_rad: np.ndarray, knee_rad: np.ndarray, cycles
         raise InvalidInput("kinematics", f"the farrell method needs {NPCYCL} samples per cycle")
     tau = 60.0 / (cycles_per_min * NPCYCL)
     L, m, c_low, I = _geometry(gm)
+    kcom = c_low / L                                   # ½ for Farrell's uniform rods
     M, g = m.sum(), gm.gravity_m_s2
     W = np.stack([m * g, m], axis=1)              # (weight, mass) per member
     beta_all, cosb = _bsolu(hip, knee, L, tilt_rad, opt)
@@ -280,13 +308,13 @@ def run_farrell(gm: GaitModel, hip_rad: np.ndarray, knee_rad: np.ndarray, cycles
     a = np.zeros((n_out, gm.nv))
     warnings: list[str] = []
 
-    def fsolu(NP, b, om, wd, right_acc=None, pts=None):
+    def fsolu(NP, b, om, wd, acc=None, O=None, pts=None):
         R = np.array([0.0, M * g]) + D2R @ m
         if NP < 12:
             if opt.fraceq == "listing":
                 frac[NP] = _fraceq_listing(b, om, wd, L, W, R[1])
             else:
-                frac[NP] = _fraceq_exact(b, om, wd, L, m, c_low, I, g, R[1], right_acc, *pts)
+                frac[NP] = _fraceq_exact(NP, b, wd, L, m, c_low, I, g, R, opt.friction_coefficient, acc, O, *pts)
         elif NP < 51:
             frac[NP] = 1.0
         elif NP < 62:
@@ -322,11 +350,12 @@ def run_farrell(gm: GaitModel, hip_rad: np.ndarray, knee_rad: np.ndarray, cycles
         mid = lambda i, low: low + 0.5 * L[i] * P["u"][i]          # noqa: E731  (centre of a flat foot)
         pt1 = P["instep_r"] if b[R_FOOT] < 1.57 else mid(R_FOOT, P["instep_r"])
         pt7 = P["instep_l"] if b[L_FOOT] < 1.57 else mid(L_FOOT, P["instep_l"])
-        right_acc = _d2r(Z, True)
-        fsolu(NP, b, om, wd, right_acc, (pt1, pt7))                 # pass 1: the previous sample's D2R
+        right_acc = _d2r(Z, True, kcom)
+        fsolu(NP, b, om, wd, right_acc, P["instep_r"], (pt1, pt7))   # pass 1: the previous sample's D2R
         right_base = frac[NP] > 0.5 or NP <= 2
-        D2R = right_acc if right_base else _d2r(Z, False)
-        R = fsolu(NP, b, om, wd, right_acc, (pt1, pt7))             # pass 2 (RODYN)
+        D2R = right_acc if right_base else _d2r(Z, False, kcom)
+        base_point = P["instep_r"] if right_base else P["instep_l"]
+        R = fsolu(NP, b, om, wd, D2R, base_point, (pt1, pt7))       # pass 2 (RODYN)
         f = frac[NP]
         # forces on the feet
         c1 = c7 = 0.0
@@ -340,19 +369,7 @@ def run_farrell(gm: GaitModel, hip_rad: np.ndarray, knee_rad: np.ndarray, cycles
                 d = P["instep_l"] - p7
                 c7 = d[0] * (1 - f) * R[1] - d[1] * (1 - f) * R[0]
         else:
-            zeta = opt.friction_coefficient
-            if NP < 12 or 51 <= NP < 62:                # B-23; the rear foot pushes back with friction ζ
-                r1y, r7y = f * R[1], (1 - f) * R[1]
-                if NP < 12:
-                    r7x = zeta * r7y
-                    r1, r7 = np.array([R[0] - r7x, r1y]), np.array([r7x, r7y])
-                else:
-                    r1x = zeta * r1y
-                    r1, r7 = np.array([r1x, r1y]), np.array([R[0] - r1x, r7y])
-            elif NP < 51:
-                r1, r7 = R.copy(), np.zeros(2)
-            else:
-                r1, r7 = np.zeros(2), R.copy()
+            r1, r7 = _split_forces(NP, f, R, opt.friction_coefficient)
             p1, p7 = pt1, pt7
         if not 0.0 <= f <= 1.0 and NP < 12:
             warnings.append(f"weight fraction f = {f:.3f} outside [0, 1] at sample {NP}")

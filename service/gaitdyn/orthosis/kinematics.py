@@ -26,7 +26,7 @@ __all__ = ["ClinicalKinematics", "CycleKinematics", "cycle_kinematics", "winter_
            "WINTER_MASS_KG"]
 
 PI2 = np.pi / 2
-WINTER_STRIDE_TIME_S = 69 / 69.9
+WINTER_STRIDE_TIME_S = 69 / 69.9          # frames 28 → 97 at 69.9 frames/s
 WINTER_MASS_KG = 56.7
 
 
@@ -61,14 +61,15 @@ def winter_stride(trunk: str = "mean") -> ClinicalKinematics:
     rows = list(csv.DictReader(text.splitlines()))
     col = lambda k: tuple(float(r[k]) for r in rows)    # noqa: E731
     tilt = col("trunk_tilt_deg_backward_positive")
+    times = tuple(k / 69.9 for k in range(len(rows)))          # 69.9 frames/s (Winter Fig. A.1)
     src = "Winter (2009) Appendix A, frames 28–97 (right heel contact to heel contact)"
     if trunk == "as_published":
         return ClinicalKinematics(col("hip_flexion_deg"), col("knee_flexion_deg"), col("ankle_dorsiflexion_deg"),
-                                  trunk_tilt_deg=tilt, source=src)
+                                  trunk_tilt_deg=tilt, time_s=times, source=src)
     mean = float(np.mean(tilt[:-1]))
     hip = tuple(h + (b - mean) for h, b in zip(col("hip_flexion_deg"), tilt))
     return ClinicalKinematics(hip, col("knee_flexion_deg"), col("ankle_dorsiflexion_deg"), trunk_tilt_deg=mean,
-                              source=src + f"; trunk held at its mean tilt {mean:.2f}° with thigh angles kept")
+                              time_s=times, source=src + f"; trunk held at its mean tilt {mean:.2f}° with thigh angles kept")
 
 
 @dataclass

@@ -22,11 +22,13 @@ from scipy.interpolate import CubicSpline
 
 from ..errors import InvalidInput
 
-__all__ = ["PeriodicHistory", "fit_periodic", "MIN_SAMPLES", "MAX_SAMPLES", "CLOSURE_WARNING_DEG"]
+__all__ = ["PeriodicHistory", "fit_periodic", "MIN_SAMPLES", "MAX_SAMPLES", "CLOSURE_WARNING_DEG", "MAX_CLOSURE_GAP_DEG"]
 
 MIN_SAMPLES = 20
 MAX_SAMPLES = 10_000
 CLOSURE_WARNING_DEG = 0.5
+#: A gap larger than this means the samples do not describe one periodic cycle.
+MAX_CLOSURE_GAP_DEG = 10.0
 _GRID = 512
 
 
@@ -78,6 +80,9 @@ def fit_periodic(values_rad, period_s: float, *, time_s=None, cutoff_hz: float |
             raise InvalidInput("time_s", "must span exactly one gait cycle (last − first = cycle time)")
         x[-1] = period_s
     gap = float(y[-1] - y[0])
+    if abs(np.degrees(gap)) > MAX_CLOSURE_GAP_DEG:
+        raise InvalidInput(name, f"not periodic: the last sample differs from the first by {np.degrees(gap):.1f}° "
+                                 f"(more than {MAX_CLOSURE_GAP_DEG:g}°); give exactly one gait cycle, 0–100 % inclusive")
     y = y.copy()
     y[0] = y[-1] = 0.5 * (y[0] + y[-1])
     sp = CubicSpline(x, y, bc_type="periodic")

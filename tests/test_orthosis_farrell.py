@@ -1,0 +1,118 @@
+"""Farrell's method: the Pinocchio path equals a direct implementation of Eq B-1…B-29 (farrell_oracle.py) for
+every hinge and sample, under the listing's and the text's readings; the listing's documented defects show up."""
+
+from __future__ import annotations
+
+import csv
+
+import numpy as np
+import pytest
+
+from gaitdyn.body import Subject
+from gaitdyn.dynamics import load_model
+from gaitdyn.errors import InvalidInput
+from gaitdyn.orthosis.farrell import FarrellOptions, _geometry, _positions, run_farrell
+from gaitdyn.orthosis.periodic import fit_periodic
+
+from . import farrell_oracle as oracle
+
+FOLDER = "schwartz2008_normative_children_five_speeds/schwartz2008_sagittal_wide.csv"
+
+
+def _curves(shared_data, speed):
+    rows = list(csv.DictReader(open(shared_data / FOLDER, newline="", encoding="utf-8")))
+    return (np.radians([float(r[f"hip_flexion_deg_{speed}_mean"]) for r in rows]),
+            np.radians([float(r[f"knee_flexion_deg_{speed}_mean"]) for r in rows]))
+
+
+def _input(shared_data, speed="free", cadence=50.0):
+    hip, knee = _curves(shared_data, speed)
+    T = 60.0 / cadence
+    hs, ks = fit_periodic(hip, T, cutoff_hz=None), fit_periodic(knee, T, cutoff_hz=None)
+    t = np.arange(100) * T / 100
+    return hs, ks, t
+
+
+READINGS = [FarrellOptions(), FarrellOptions(restoring_force="split"),
+            FarrellOptions(restoring_force="split", fraceq="exact", friction_coefficient=0.3),
+            FarrellOptions(foot_law="linear", foot_rates="differentiated", bsolu_lengths="own_leg"),
+            FarrellOptions(derivatives="spline", trunk_rate="constant")]
+
+
+@pytest.mark.parametrize("opt", READINGS, ids=lambda o: f"{o.restoring_force}-{o.fraceq}-{o.foot_law}-{o.derivatives}")
+@pytest.mark.parametrize("preset", ["farrell", "winter"])
+def test_pinocchio_equals_formalism(shared_data, opt, preset):
+    """λ from RNEA on the trunk-rooted model = T Z{(K+Ψ)ω̇ + PF − L − Q} (B-21), ≤ 1e-9 relative, all hinges and
+    samples; the trunk residual (base moment) = Σ X."""
+    hs, ks, t = _input(shared_data)
+    gm = load_model("biped7_floating", Subject(preset=preset))
+    r = run_farrell(gm, hs(t), ks(t), 50.0, np.radians(0.5), opt, hip_spline=hs, knee_spline=ks)
+    L, m, c, I = _geometry(gm)
+    scale = np.max(np.abs(r.lam))
+    for n in range(100):
+        P = _positions(r.beta[n], L, c)
+        if opt.restoring_force == "both_feet":
+            l1, l7 = r.couple1[n], r.couple7[n]
+        else:                          # the forces act at their contact points: their moments about the feet COMs
+            d1, d7 = r.point1[n] - P["com"][0], r.point7[n] - P["com"][6]
+            l1 = d1[0] * r.rho1[n][1] - d1[1] * r.rho1[n][0]
+            l7 = d7[0] * r.rho7[n][1] - d7[1] * r.rho7[n][0]
+        lam, X, eps = oracle.hinge_torques(r.beta[n], r.omega[n], r.wdot[n], r.rho1[n], r.rho7[n], l1, l7, L, m, c, I)
+        np.testing.assert_allclose(r.lam[n], lam, rtol=0, atol=1e-9 * scale)
+        assert r.trunk_residual[n] == pytest.approx(eps, abs=1e-9 * scale)
+    assert np.max(np.abs(r.base_force_residual)) < 1e-9 * scale      # Newton holds: only the moment is left over
+
+
+def test_listing_reading_regression_against_independent_transcription(shared_data):
+    """The research memo's independent loop-by-loop transcription of HIPROG (Schwartz free-speed mean, 50
+    cycles/min, no tilt, Farrell's preset) gave peak |λ| R ankle 189, R knee 1051, R hip 1650 ft·lbf, a trunk
+    residual up to 3105 ft·lbf and f(1…11) from 0.78 to 1.09. Real hip moments are ~60 ft·lbf: the listing's
+    total-force-at-both-feet defect."""
+    hs, ks, t = _input(shared_data)
+    r = run_farrell(load_model("biped7_floating", Subject(preset="farrell")), hs(t), ks(t), 50.0)
+    peaks = np.max(np.abs(r.ft_lbf(r.lam)), axis=0)
+    np.testing.assert_allclose(peaks[:3], [189, 1051, 1650], atol=1.0)
+    assert np.max(np.abs(r.ft_lbf(r.trunk_residual))) == pytest.approx(3105, abs=1.0)
+    assert r.frac[0] == pytest.approx(0.78, abs=0.01) and r.frac[10] == pytest.approx(1.09, abs=0.01)
+    assert any("outside [0, 1]" in w for w in r.warnings)
+    split = run_farrell(load_model("biped7_floating", Subject(preset="farrell")), hs(t), ks(t), 50.0,
+                        options=FarrellOptions(restoring_force="split"))
+    assert np.max(np.abs(split.ft_lbf(split.trunk_residual))) < np.max(np.abs(r.ft_lbf(r.trunk_residual)))
+
+
+def test_trunk_tilt_rate_spike(shared_data):
+    """KINEM's dead first-entry guard: with a 0.5° tilt, ω4 = θ/τ at sample 2 and ω̇4 = ±θ/τ² at samples 2, 3
+    (1° already takes the slaving ACOS out of its domain with these data)."""
+    hs, ks, t = _input(shared_data)
+    gm = load_model("biped7_floating", Subject(preset="farrell"))
+    th = np.radians(0.5)
+    r = run_farrell(gm, hs(t), ks(t), 50.0, th)
+    tau = 60.0 / (50.0 * 100)
+    assert r.omega[1, 3] == pytest.approx(th / tau) and r.wdot[1, 3] == pytest.approx(th / tau ** 2)
+    assert r.wdot[2, 3] == pytest.approx(-th / tau ** 2) and np.all(r.omega[3:, 3] == 0)
+    c = run_farrell(gm, hs(t), ks(t), 50.0, th, FarrellOptions(trunk_rate="constant"))
+    assert np.all(c.omega[:, 3] == 0) and np.all(c.wdot[:, 3] == 0)
+    assert np.max(np.abs(r.lam[1:3, 2])) > np.max(np.abs(c.lam[1:3, 2])) + 20
+
+
+def test_exact_fraceq_balances_double_support(shared_data):
+    """With B-23's split forces and the exact moment balance, the trunk residual vanishes in double support."""
+    hs, ks, t = _input(shared_data)
+    gm = load_model("biped7_floating", Subject(preset="farrell"))
+    r = run_farrell(gm, hs(t), ks(t), 50.0, 0.0, FarrellOptions(restoring_force="split", fraceq="exact"))
+    ds = slice(0, 11)              # samples 1…11
+    assert np.max(np.abs(r.trunk_residual[ds])) < 1e-8 * np.max(np.abs(r.lam))
+    assert np.max(np.abs(r.trunk_residual[20:45])) > 10.0   # single support: the imbalance is real and reported
+
+
+def test_impossible_foot_slaving_is_an_error(shared_data):
+    hs, ks, t = _input(shared_data, "fast")
+    with pytest.raises(InvalidInput) as ei:
+        run_farrell(load_model("biped7_floating", Subject(preset="farrell")), hs(t), ks(t), 55.0)
+    assert "impossible foot slaving at sample" in ei.value.reason
+
+
+def test_options_are_validated():
+    with pytest.raises(InvalidInput) as ei:
+        FarrellOptions(restoring_force="some").check()
+    assert ei.value.argument == "farrell.restoring_force"
