@@ -17,7 +17,6 @@ from functools import lru_cache
 from importlib import resources
 
 import numpy as np
-from scipy.interpolate import CubicSpline
 
 from ..errors import InvalidInput
 from .periodic import CLOSURE_WARNING_DEG, PeriodicHistory, fit_periodic
@@ -150,7 +149,8 @@ def cycle_kinematics(kin: ClinicalKinematics, period_s: float, t: np.ndarray, *,
     if ank_r is None:
         if leg_lengths is None:
             raise InvalidInput("kinematics.ankle_dorsiflexion_deg", "needed (or leg lengths to slave the feet)")
-        b1, b7 = _slaved_feet(hip_r, knee_r, hip_l, knee_l, trunk, period_s, leg_lengths, double_support_percent)
+        b1, b7 = _slaved_feet(hip_r, knee_r, hip_l, knee_l, trunk, period_s, leg_lengths, double_support_percent,
+                              cutoff_hz)
         for nu, arr in ((0, beta), (1, omega), (2, wdot)):
             arr[:, 0], arr[:, 6] = b1(t, nu), b7(t, nu)
         feet = f"slaved (Farrell's BSOLU rule, double support {double_support_percent:g} % after each heel contact)"
@@ -163,8 +163,12 @@ def cycle_kinematics(kin: ClinicalKinematics, period_s: float, t: np.ndarray, *,
     return CycleKinematics(period_s, np.asarray(t, float), beta, omega, wdot, clinical, gaps, cutoff_hz, feet, warnings)
 
 
-def _slaved_feet(hip_r, knee_r, hip_l, knee_l, trunk, T, lengths, ds_pct):
-    """Foot angles by Farrell's rule on a fine grid, returned as periodic splines (value, rate, acceleration)."""
+def _slaved_feet(hip_r, knee_r, hip_l, knee_l, trunk, T, lengths, ds_pct, cutoff_hz):
+    """Foot angles by Farrell's rule on a fine grid, returned as periodic splines (value, rate, acceleration).
+
+    The rule jumps where a foot switches from flat to tilted (Farrell's own "sudden torque demand at flat-foot
+    strike"); the slaved angles are low-passed like the measured ones (at least at 6 Hz) so that their
+    accelerations stay finite."""
     (lf_r, ls_r, lt_r), (lf_l, ls_l, lt_l) = lengths
     N = 400
     tt = np.linspace(0.0, T, N, endpoint=False)
@@ -200,6 +204,6 @@ def _slaved_feet(hip_r, knee_r, hip_l, knee_l, trunk, T, lengths, ds_pct):
         ramp = np.where(s < 0.5, 2 * s ** 2, 1 - 2 * (1 - s) ** 2)   # Farrell's piecewise quadratic
         st[sel] = PI2 + (bini - PI2) * ramp
         sw[sel] = bfin + (PI2 - bfin) * ramp
-    mk = lambda y: PeriodicHistory(CubicSpline(np.append(tt, T), np.append(y, y[0]), bc_type="periodic"), T, 0.0,  # noqa: E731
-                                   None)
+    fc = 6.0 if cutoff_hz is None else min(cutoff_hz, 6.0)
+    mk = lambda y: fit_periodic(np.append(y, y[0]), T, cutoff_hz=fc, name="slaved foot angle")   # noqa: E731
     return mk(b1), mk(b7)
