@@ -225,10 +225,11 @@ def test_farrell_method_on_winter_stride_cannot_slave_the_feet():
     assert "impossible foot slaving" in ei.value.reason
 
 
-def test_farrell_cadence_example_prints_the_peak_table(capsys, shared_data):
+def test_farrell_cadence_example_prints_the_peak_table(capsys, shared_data, monkeypatch):
     import runpy
 
     from .conftest import ROOT
+    monkeypatch.setattr("sys.argv", ["farrell_cadences.py"])
     runpy.run_path(str(ROOT / "examples" / "farrell_cadences.py"), run_name="__main__")
     out = capsys.readouterr().out
     for cadence in ("40", "50", "55"):
