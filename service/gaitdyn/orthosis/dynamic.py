@@ -91,28 +91,28 @@ def load_share(pct: np.ndarray, ds_pct: float) -> tuple[np.ndarray, np.ndarray, 
 
 
 class _SideMotion:
-    """Hip height and velocity implied by one foot's fixed contact point, as periodic splines of time."""
+    """Hip height and velocity implied by one foot's fixed contact point on the uniform cycle grid; the bridge
+    end conditions use periodic central differences (second order) of the implied velocity."""
 
     def __init__(self, hip_rel, hip_vel, t, T):
         closed = np.isclose(t[-1] - t[0], T)
-        tt = t if closed else np.append(t, T)
-        ext = lambda y: (y.copy() if closed else np.append(y, y[0]))     # noqa: E731
-        yy, vxx, vyy = ext(hip_rel[:, 1]), ext(hip_vel[:, 0]), ext(hip_vel[:, 1])
-        for arr in (yy, vxx, vyy):
-            arr[-1] = arr[0]
-        self.y, self.vx = hip_rel[:, 1], hip_vel[:, 0]
-        self._vy = CubicSpline(tt, vyy, bc_type="periodic")
-        self._vx = CubicSpline(tt, vxx, bc_type="periodic")
-        self._y = CubicSpline(tt, yy, bc_type="periodic")
-        self.T = T
+        k = len(t) - 1 if closed else len(t)
+        self.t, self.T, self.dt = t[:k], T, T / k
+        self.y, self.vx, self._vy = hip_rel[:k, 1], hip_vel[:k, 0], hip_vel[:k, 1]
+        d = lambda a: (np.roll(a, -1) - np.roll(a, 1)) / (2 * self.dt)      # noqa: E731
+        self._ax, self._ay = d(self.vx), d(self._vy)
+        if closed:
+            self.y, self.vx = hip_rel[:, 1], hip_vel[:, 0]
+
+    def _at(self, arr, t0):
+        k = len(self.t)
+        return float(np.interp((t0 % self.T) / self.dt, np.arange(k + 1), np.append(arr[:k], arr[0])))
 
     def state_y(self, t0):
-        t0 = t0 % self.T
-        return float(self._y(t0)), float(self._vy(t0)), float(self._vy(t0, 1))
+        return self._at(self.y, t0), self._at(self._vy, t0), self._at(self._ay, t0)
 
     def state_vx(self, t0):
-        t0 = t0 % self.T
-        return float(self._vx(t0)), float(self._vx(t0, 1))
+        return self._at(self.vx, t0), self._at(self._ax, t0)
 
 
 def _hermite5(t, ta, tb, ya, yb):

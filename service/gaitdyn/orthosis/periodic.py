@@ -22,7 +22,7 @@ from scipy.interpolate import CubicSpline
 
 from ..errors import InvalidInput
 
-__all__ = ["PeriodicHistory", "fit_periodic", "MIN_SAMPLES", "MAX_SAMPLES", "CLOSURE_WARNING_DEG", "MAX_CLOSURE_GAP_DEG"]
+__all__ = ["PeriodicHistory", "ShiftedHistory", "fit_periodic", "MIN_SAMPLES", "MAX_SAMPLES", "CLOSURE_WARNING_DEG", "MAX_CLOSURE_GAP_DEG"]
 
 MIN_SAMPLES = 20
 MAX_SAMPLES = 10_000
@@ -44,14 +44,28 @@ class PeriodicHistory:
     def __call__(self, t, nu: int = 0) -> np.ndarray:
         return self.spline(np.mod(np.asarray(t, float), self.period_s), nu)
 
-    def shifted(self, fraction: float) -> "PeriodicHistory":
+    def shifted(self, fraction: float) -> "ShiftedHistory":
         """The same history delayed by ``fraction`` of a cycle (the left side is the right shifted by ½)."""
-        sp, T = self.spline, self.period_s
-        shift = fraction * T
-        grid = np.linspace(0.0, T, _GRID + 1)
-        y = sp(np.mod(grid + shift, T))
-        y[-1] = y[0]
-        return PeriodicHistory(CubicSpline(grid, y, bc_type="periodic"), T, self.closure_gap_rad, self.cutoff_hz)
+        return ShiftedHistory(self, fraction * self.period_s)
+
+
+@dataclass
+class ShiftedHistory:
+    """θ_shifted(t) = θ(t + shift), evaluated through the original spline (no refit)."""
+
+    base: PeriodicHistory
+    shift_s: float
+
+    @property
+    def period_s(self) -> float:
+        return self.base.period_s
+
+    @property
+    def closure_gap_rad(self) -> float:
+        return self.base.closure_gap_rad
+
+    def __call__(self, t, nu: int = 0) -> np.ndarray:
+        return self.base(np.asarray(t, float) + self.shift_s, nu)
 
 
 def fit_periodic(values_rad, period_s: float, *, time_s=None, cutoff_hz: float | None = 6.0,
