@@ -116,3 +116,21 @@ def test_options_are_validated():
     with pytest.raises(InvalidInput) as ei:
         FarrellOptions(restoring_force="some").check()
     assert ei.value.argument == "farrell.restoring_force"
+
+
+def test_partab_columns_in_si_and_farrell_units(shared_data):
+    hs, ks, t = _input(shared_data)
+    gm = load_model("biped7_floating", Subject(preset="farrell"))
+    r = run_farrell(gm, hs(t), ks(t), 50.0)
+    L, m, c, I = _geometry(gm)
+    B, M = oracle.barycentric(L, m, c)
+    n = 37
+    b = r.beta[n]
+    pf = -B[:, 0] * (r.rho1[n, 0] * np.cos(b) + r.rho1[n, 1] * np.sin(b)) \
+        - B[:, 6] * (r.rho7[n, 0] * np.cos(b) + r.rho7[n, 1] * np.sin(b))
+    np.testing.assert_allclose(r.pf[n], pf, rtol=1e-12, atol=1e-9)
+    si, ff = r.partab(hs(t), ks(t)), r.partab(hs(t), ks(t), units="farrell")
+    assert ff["lambda3"][n] == pytest.approx(si["lambda3"][n] / (4.4482216152605 * 0.3048), rel=1e-12)
+    assert ff["restor_y"][n] == pytest.approx(si["restor_y"][n] / 4.4482216152605, rel=1e-12)
+    assert np.nanmax(ff["approx_left_hip"]) < 100 < np.max(np.abs(ff["lambda4"]))   # TAPPRX vs the listing's λ
+    assert list(si)[:4] == ["N", "frac", "hip_deg", "knee_deg"] and si["N"][-1] == 100

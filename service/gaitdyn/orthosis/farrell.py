@@ -111,8 +111,32 @@ class FarrellResult:
     options: FarrellOptions
     warnings: list
 
+    pf: np.ndarray | None = None          # (100, 7) (ZPF)_i of Eq B-28 [N·m]
+    q_term: np.ndarray | None = None      # (100, 7) Q_i of Eq B-29 [N·m]
+
     def ft_lbf(self, x: np.ndarray) -> np.ndarray:
         return x * FT_LBF_PER_N_M
+
+    def partab(self, hip_rad, knee_rad, units: str = "SI") -> dict:
+        """HIPROG's PARTAB columns per sample: N, f, hip and knee angles, β1…β7 (deg; the listing prints all but
+        β4), [P]F and Q of members 2–6, the restoring force, the "Approx." torques and the hinge torques λ1…λ6
+        (the listing tabulates λ2…λ5). ``units``: ``"SI"`` (N, N·m) or ``"farrell"`` (lbf, ft·lbf)."""
+        k = FT_LBF_PER_N_M if units == "farrell" else 1.0
+        kf = 1.0 / LBF_N if units == "farrell" else 1.0
+        out = {"N": np.arange(1, NPCYCL + 1), "frac": self.frac, "hip_deg": np.degrees(hip_rad),
+               "knee_deg": np.degrees(knee_rad)}
+        for i in range(7):
+            out[f"beta{i + 1}_deg"] = np.degrees(self.beta[:, i])
+        for i in range(1, 6):
+            out[f"PF{i + 1}"] = k * self.pf[:, i]
+            out[f"Q{i + 1}"] = k * self.q_term[:, i]
+        out["restor_x"], out["restor_y"] = kf * self.restor[:, 0], kf * self.restor[:, 1]
+        for j, name in enumerate(("approx_right_knee", "approx_right_hip", "approx_left_hip", "approx_left_knee")):
+            out[name] = k * self.tapprx[:, j]
+        for j in range(6):
+            out[f"lambda{j + 1}"] = k * self.lam[:, j]
+        out["trunk_residual"] = k * self.trunk_residual
+        return out
 
 
 def _geometry(gm: GaitModel):
@@ -400,9 +424,31 @@ def run_farrell(gm: GaitModel, hip_rad: np.ndarray, knee_rad: np.ndarray, cycles
     out = inverse_dynamics(gm, q, v, a, {"right_ankle": (rec["rho1"], rec["p1"], rec["couple1"]),
                                          "left_ankle": (rec["rho7"], rec["p7"], rec["couple7"])})
     lam = np.stack([out.torque(h) for h in HINGES], axis=1)
+    pf, qt = _pf_q(rec["beta"], rec["omega"], rec["rho1"], rec["rho7"], L, m, c_low)
     return FarrellResult(tau, frac[1:].copy(), rec["beta"], rec["omega"], rec["wdot"], rec["restor"], rec["rho1"],
                          rec["rho7"], rec["couple1"], rec["couple7"], rec["p1"], rec["p7"], lam, out.base_moment,
-                         out.base_force_W, rec["tapprx"], cosb, opt, warnings)
+                         out.base_force_W, rec["tapprx"], cosb, opt, warnings, pf, qt)
+
+
+def _pf_q(beta, omega, rho1, rho7, L, m, c_low):
+    """The P F (Eq B-28) and Q (Eq B-29) columns of PARTAB, for reporting (the hinge torques come from RNEA):
+    barycentric scalars b_ij = (C T μ)_ij with C_ij the COM-to-hinge distances (B-3, B-6, B-7)."""
+    S = np.zeros((7, 6))
+    for i, j, v in ((0, 0, 1), (1, 0, -1), (1, 1, 1), (2, 1, -1), (2, 2, 1), (3, 2, -1), (3, 3, -1), (4, 3, 1),
+                    (4, 4, -1), (5, 4, 1), (5, 5, -1), (6, 5, 1)):
+        S[i, j] = v
+    T = np.zeros((6, 7))
+    for r, cols in enumerate(([0], [0, 1], [0, 1, 2], [4, 5, 6], [5, 6], [6])):
+        T[r, cols] = 1.0
+    M = m.sum()
+    C = np.where(S > 0, (L - c_low)[:, None], np.where(S < 0, c_low[:, None], 0.0))
+    B = C @ T @ (np.eye(7) - np.outer(m, np.ones(7)) / M)
+    BB = B * B.T
+    c, s = np.cos(beta), np.sin(beta)
+    pf = -B[:, 0] * (rho1[:, :1] * c + rho1[:, 1:] * s) - B[:, 6] * (rho7[:, :1] * c + rho7[:, 1:] * s)
+    d = beta[:, :, None] - beta[:, None, :]
+    q = M * np.einsum("ij,nij,nj->ni", BB - np.diag(np.diag(BB)), np.sin(d), omega ** 2)
+    return pf, q
 
 
 def _tapprx(NP, b, L, W):
