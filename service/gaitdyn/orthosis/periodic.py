@@ -7,15 +7,17 @@ first two derivatives are continuous across the cycle boundary (Farrell, "Basic 
 reported and both ends are replaced by their mean before the fit (a periodic spline needs them equal).
 
 Low-pass (on by default, 6 Hz): measured angles at 0.1° resolution give spurious second derivatives, so the
-spline is sampled on a fine uniform grid, its Fourier coefficients multiplied by the magnitude response of a
+spline is sampled on a fine uniform grid and its Fourier coefficients multiplied by the magnitude response of a
 2nd-order Butterworth filter applied forward and backward, |H(f)|² = 1 / (1 + (f/f_c)⁴) (zero phase; the
-clinical "4th-order zero-lag Butterworth"), and a periodic spline fitted again through the filtered grid. Because
-the signal is periodic, this *is* the filter applied to the infinitely repeated stride: no end effects, no padding.
+clinical "4th-order zero-lag Butterworth"). Because the signal is periodic, this *is* the filter applied to the
+infinitely repeated stride: no end effects, no padding. A periodic spline through the filtered fine grid carries
+the filtered history; its rates and accelerations come from that spline. Fits are cached per input.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 from scipy.interpolate import CubicSpline
@@ -32,7 +34,7 @@ MAX_CLOSURE_GAP_DEG = 10.0
 _GRID = 512
 
 
-@dataclass
+@dataclass(eq=False)
 class PeriodicHistory:
     """A periodic fitted angle history θ(t) over one cycle of ``period_s`` (angles in rad)."""
 
@@ -70,6 +72,13 @@ class ShiftedHistory:
 
 def fit_periodic(values_rad, period_s: float, *, time_s=None, cutoff_hz: float | None = 6.0,
                  name: str = "angle") -> PeriodicHistory:
+    y = tuple(np.asarray(values_rad, dtype=float).reshape(-1).tolist())
+    ts = None if time_s is None else tuple(np.asarray(time_s, dtype=float).reshape(-1).tolist())
+    return _fit_periodic(y, float(period_s), ts, cutoff_hz, name)
+
+
+@lru_cache(maxsize=512)
+def _fit_periodic(values_rad, period_s: float, time_s, cutoff_hz, name) -> PeriodicHistory:
     """Fit a periodic history to samples spanning one full cycle (see the module docstring).
 
     ``time_s``: sample times (strictly increasing, spanning exactly one period: last − first = ``period_s``);
@@ -100,11 +109,12 @@ def fit_periodic(values_rad, period_s: float, *, time_s=None, cutoff_hz: float |
     y = y.copy()
     y[0] = y[-1] = 0.5 * (y[0] + y[-1])
     sp = CubicSpline(x, y, bc_type="periodic")
-    if cutoff_hz is not None:
-        grid = np.linspace(0.0, period_s, _GRID, endpoint=False)
-        Y = np.fft.rfft(sp(grid))
-        f = np.fft.rfftfreq(_GRID, d=period_s / _GRID)
-        Y *= 1.0 / (1.0 + (f / cutoff_hz) ** 4)
-        yf = np.fft.irfft(Y, n=_GRID)
-        sp = CubicSpline(np.append(grid, period_s), np.append(yf, yf[0]), bc_type="periodic")
-    return PeriodicHistory(sp, period_s, gap, cutoff_hz)
+    if cutoff_hz is None:
+        return PeriodicHistory(sp, period_s, gap, None)
+    grid = np.linspace(0.0, period_s, _GRID, endpoint=False)
+    Y = np.fft.rfft(sp(grid))
+    f = np.fft.rfftfreq(_GRID, d=period_s / _GRID)
+    yf = np.fft.irfft(Y / (1.0 + (f / cutoff_hz) ** 4), n=_GRID)
+    # the filtered series, sampled finely and interpolated by a periodic spline (error ≪ the filter's effect)
+    return PeriodicHistory(CubicSpline(np.append(grid, period_s), np.append(yf, yf[0]), bc_type="periodic"),
+                           period_s, gap, cutoff_hz)
