@@ -5,10 +5,18 @@ from __future__ import annotations
 from contextlib import asynccontextmanager
 
 from fastapi import FastAPI
+from fastapi.middleware.cors import CORSMiddleware
+from fastapi.responses import PlainTextResponse
+from prometheus_client import CONTENT_TYPE_LATEST, generate_latest
 
 from .. import __version__
-from . import health, models_router
+from . import health, models_router, presets_router
+from .grf.router import router as grf_router
+from .orthosis.router import router as orthosis_router
+from .stance.router import router as stance_router
+from .middleware import REGISTRY, GaitdynMiddleware
 from .problems import install_problem_handlers
+from .settings import Settings, get_settings
 
 __all__ = ["create_app"]
 
@@ -23,7 +31,7 @@ async def _lifespan(app: FastAPI):
     yield
 
 
-def create_app() -> FastAPI:
+def create_app(settings: Settings | None = None) -> FastAPI:
     app = FastAPI(
         title="gaitdyn",
         version=__version__,
@@ -32,7 +40,22 @@ def create_app() -> FastAPI:
                     "Segment angles from vertical, counter-clockwise positive. Errors are RFC 9457 problem+json.",
         lifespan=_lifespan,
     )
+    settings = settings or get_settings()
     install_problem_handlers(app)
+    app.add_middleware(GaitdynMiddleware, max_body_bytes=settings.max_body_bytes, api_key=settings.api_key)
+    if settings.cors_origins:
+        app.add_middleware(CORSMiddleware, allow_origins=settings.cors_origins, allow_methods=["GET", "POST"],
+                           allow_headers=["content-type", "x-api-key", "accept"])
+
+    @app.get("/metrics", operation_id="metrics", summary="Prometheus metrics", include_in_schema=True,
+             response_class=PlainTextResponse, tags=["health"])
+    def metrics() -> PlainTextResponse:
+        return PlainTextResponse(generate_latest(REGISTRY).decode(), media_type=CONTENT_TYPE_LATEST)
+
     app.include_router(health.router)
     app.include_router(models_router.router)
+    app.include_router(presets_router.router)
+    app.include_router(stance_router)
+    app.include_router(grf_router)
+    app.include_router(orthosis_router)
     return app

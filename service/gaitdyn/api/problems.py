@@ -10,7 +10,7 @@ from starlette.exceptions import HTTPException as StarletteHTTPException
 
 from ..errors import GaitdynError, InvalidBody
 
-__all__ = ["Problem", "install_problem_handlers", "PROBLEM_MEDIA_TYPE"]
+__all__ = ["Problem", "install_problem_handlers", "PROBLEM_MEDIA_TYPE", "problem_body", "validation_problem"]
 
 PROBLEM_MEDIA_TYPE = "application/problem+json"
 
@@ -28,6 +28,60 @@ class Problem(BaseModel):
     allowed: str | None = Field(None, description="accepted values or range")
 
 
+def problem_body(exc: GaitdynError, prefix: str = "") -> dict:
+    """The 422 problem of a GaitdynError, with its field path (``prefix`` for batch items)."""
+    d = exc.to_dict()
+    if isinstance(exc, InvalidBody):
+        field = "subject" if exc.segment == "subject" else f"subject.segments.{exc.segment}"
+        if exc.segment.startswith("added_masses["):
+            field = f"subject.{exc.segment}"
+        field, title, allowed = f"{field}.{exc.field}", "Invalid body parameter", exc.allowed or None
+    elif d["type"] == "InfeasibleGait":
+        field, title, allowed = d["parameter"], "Infeasible set-up", d.get("feasible_range") or None
+    else:
+        field, title, allowed = d.get("element") or d.get("argument") or d.get("operation"), "Invalid input", None
+    if prefix:
+        field = f"{prefix}.{field}" if field else prefix
+    body = {"type": "about:blank", "title": title, "status": 422, "detail": str(exc), "field": field,
+            "reason": d.get("reason")}
+    if allowed:
+        body["allowed"] = allowed
+    return body
+
+
+_LOC_NOISE = {"body", "query", "path", "single", "batch", "function-after", "function-before"}
+
+
+def _loc(loc) -> str:
+    """A dotted field path without FastAPI's/pydantic's bookkeeping entries (body, union tags, type names)."""
+    parts = []
+    for p in loc:
+        s = str(p)
+        if s in _LOC_NOISE or s[:1].isupper() or s.startswith(("list[", "dict[", "float", "int", "bool", "str",
+                                                                 "literal[", "nullable")):
+            continue
+        parts.append(s)
+    return ".".join(parts)
+
+
+def validation_problem(errors: list, prefix: str = "") -> dict:
+    """RFC 9457 body for pydantic errors: the first failing field, its reason and accepted range; all errors."""
+    first = errors[0] if errors else {}
+    loc = _loc(first.get("loc", ()))
+    if prefix:
+        loc = f"{prefix}.{loc}" if loc else prefix
+    ctx = first.get("ctx") or {}
+    allowed = ", ".join(f"{k} {v}" for k, v in ctx.items() if k in ("ge", "gt", "le", "lt", "expected",
+                                                                    "min_length", "max_length")) or None
+    body = {"type": "about:blank", "title": "Request validation failed", "status": 422,
+            "detail": str(first.get("msg", "invalid request")), "field": loc or None, "reason": first.get("type"),
+            "errors": [{"field": (f"{prefix}." if prefix else "") + _loc(e.get("loc", ())), "reason": e.get("msg")}
+                       for e in errors[:20]]}
+    if allowed:
+        body["allowed"] = allowed
+    return {k: v for k, v in body.items() if v is not None}
+
+
 def _problem(status: int, title: str, detail: str, **extra) -> JSONResponse:
     body = {"type": "about:blank", "title": title, "status": status, "detail": detail}
     body.update({k: v for k, v in extra.items() if v is not None})
@@ -35,31 +89,14 @@ def _problem(status: int, title: str, detail: str, **extra) -> JSONResponse:
 
 
 def install_problem_handlers(app: FastAPI) -> None:
-    @app.exception_handler(InvalidBody)
-    async def _invalid_body(_: Request, exc: InvalidBody) -> JSONResponse:
-        field = "subject" if exc.segment == "subject" else f"subject.segments.{exc.segment}"
-        if exc.segment.startswith("added_masses["):
-            field = f"subject.{exc.segment}"
-        return _problem(422, "Invalid body parameter", str(exc), field=f"{field}.{exc.field}", reason=exc.reason,
-                        allowed=exc.allowed or None)
-
     @app.exception_handler(GaitdynError)
     async def _gaitdyn(_: Request, exc: GaitdynError) -> JSONResponse:
-        d = exc.to_dict()
-        return _problem(422, "Invalid input", str(exc), field=d.get("element") or d.get("argument"),
-                        reason=d.get("reason"))
+        return JSONResponse(problem_body(exc), status_code=422, media_type=PROBLEM_MEDIA_TYPE)
 
     @app.exception_handler(RequestValidationError)
     async def _validation(_: Request, exc: RequestValidationError) -> JSONResponse:
-        errs = exc.errors()
-        first = errs[0] if errs else {}
-        loc = ".".join(str(p) for p in first.get("loc", ()) if p not in ("body", "query", "path"))
-        ctx = first.get("ctx") or {}
-        allowed = ", ".join(f"{k} {v}" for k, v in ctx.items() if k in ("ge", "gt", "le", "lt", "expected")) or None
-        return _problem(422, "Request validation failed", first.get("msg", "invalid request"), field=loc or None,
-                        reason=first.get("type"), allowed=allowed,
-                        errors=[{"field": ".".join(str(p) for p in e.get("loc", ())), "reason": e.get("msg")}
-                                for e in errs[:20]])
+        body = validation_problem(exc.errors())
+        return JSONResponse(body, status_code=422, media_type=PROBLEM_MEDIA_TYPE)
 
     @app.exception_handler(StarletteHTTPException)
     async def _http(_: Request, exc: StarletteHTTPException) -> JSONResponse:

@@ -17,6 +17,10 @@ class Settings(BaseSettings):
     port: int = Field(8000, ge=1, le=65535, description="port `gaitdyn serve` listens on")
     workers: int = Field(1, ge=1, le=64, description="uvicorn worker processes")
     log_level: str = Field("info", description="uvicorn log level")
+    max_body_bytes: int = Field(2_000_000, ge=1_000, le=100_000_000, description="request bodies above this get 413")
+    api_key: str | None = Field(None, description="when set, every /v1 request needs the header X-API-Key with this "
+                                                  "value (compared in constant time); unset: no authentication")
+    cors_origins: list[str] = Field(default_factory=list, description="allowed CORS origins; empty: CORS off")
 
 
 @lru_cache(maxsize=1)

@@ -168,7 +168,7 @@ def specify_torque(subject: Subject | None = None, kinematics: ClinicalKinematic
                  "left_ankle": "left_ankle_dorsiflexion"}
         angles = {j: ck.clinical[names[j]][0] for j in JOINTS}
         rates = {j: ck.clinical[names[j]][1] for j in JOINTS}
-        pct = 100.0 * t / period
+        pct = np.linspace(0.0, 100.0, samples)        # exact grid labels (t = pct · T / 100)
         total_y = dr.feet["right"]["force"][:, 1] + dr.feet["left"]["force"][:, 1]
         feet = {}
         for side in ("right", "left"):

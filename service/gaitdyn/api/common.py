@@ -1,0 +1,83 @@
+"""Schema building blocks shared by every domain: finite floats with their ranges, the subject, units in names."""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal
+
+from pydantic import BaseModel, ConfigDict, Field
+
+from ..body import LIMITS, Subject
+
+__all__ = ["Finite", "RequestModel", "ResponseModel", "SubjectIn", "SegmentOverrideIn", "AddedMassIn",
+           "SegmentName", "XY", "to_subject", "CONVENTIONS"]
+
+CONVENTIONS = ("Sagittal plane: x forward, y up, z out of the page; SI units; angles from vertical, counter-clockwise "
+               "positive; clinical angles flexion/dorsiflexion positive.")
+
+
+def Finite(*, ge: float | None = None, le: float | None = None, gt: float | None = None, description: str = "",
+           **kw):
+    """A strict, finite float field (no NaN, ±Infinity, booleans or numeric strings) with its range."""
+    return Annotated[float, Field(strict=True, allow_inf_nan=False, ge=ge, le=le, gt=gt, description=description,
+                                  **kw)]
+
+
+class RequestModel(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+
+class ResponseModel(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+
+SegmentName = Literal["leg", "hat", "right_foot", "right_shank", "right_thigh", "trunk", "left_thigh", "left_shank",
+                      "left_foot"]
+
+
+class SegmentOverrideIn(RequestModel):
+    """Replace any of a segment's parameters (the others keep the preset's values)."""
+
+    mass_kg: Finite(ge=LIMITS["segment_mass_kg"][0], le=LIMITS["segment_mass_kg"][1],
+                    description="segment mass [kg]") | None = None
+    length_m: Finite(ge=LIMITS["segment_length_m"][0], le=LIMITS["segment_length_m"][1],
+                     description="segment length [m]") | None = None
+    com_from_proximal_m: Finite(ge=0.0, le=LIMITS["segment_length_m"][1],
+                                description="COM distance from the proximal end along the segment [m]") | None = None
+    inertia_com_kg_m2: Finite(ge=LIMITS["inertia_com_kg_m2"][0], le=LIMITS["inertia_com_kg_m2"][1],
+                              description="moment of inertia about the COM, sagittal axis [kg·m²]") | None = None
+
+
+class AddedMassIn(RequestModel):
+    """A point mass (orthosis frame, motor, battery) rigidly attached to a segment."""
+
+    segment: SegmentName
+    mass_kg: Finite(ge=LIMITS["added_mass_kg"][0], le=LIMITS["added_mass_kg"][1], description="[kg]")
+    position_from_proximal_m: Finite(ge=0.0, le=LIMITS["segment_length_m"][1],
+                                     description="along the segment from its proximal end [m]")
+    label: str = Field("", max_length=80)
+
+
+class SubjectIn(RequestModel):
+    """Who is modelled: a preset (winter: any height/mass; farrell: Farrell's fixed members), overrides, masses."""
+
+    model_config = ConfigDict(extra="forbid", json_schema_extra={"examples": [{"height_m": 1.8, "mass_kg": 80}]})
+    preset: Literal["winter", "farrell"] = "winter"
+    height_m: Finite(ge=LIMITS["height_m"][0], le=LIMITS["height_m"][1],
+                     description="standing height [m] (winter preset; default 1.80)") | None = None
+    mass_kg: Finite(ge=LIMITS["mass_kg"][0], le=LIMITS["mass_kg"][1],
+                    description="body mass [kg] (winter preset; default 80)") | None = None
+    segments: dict[SegmentName, SegmentOverrideIn] = Field(default_factory=dict, max_length=9)
+    added_masses: list[AddedMassIn] = Field(default_factory=list, max_length=20)
+
+
+def to_subject(s: SubjectIn | None) -> Subject:
+    if s is None:
+        return Subject()
+    return Subject(preset=s.preset, height_m=s.height_m, mass_kg=s.mass_kg,
+                   segments={k: v.model_dump() for k, v in s.segments.items()},
+                   added_masses=[a.model_dump() for a in s.added_masses])
+
+
+class XY(ResponseModel):
+    x_N: list[float] = Field(description="force along x (forward) per sample [N]")
+    y_N: list[float] = Field(description="force along y (up) per sample [N]")

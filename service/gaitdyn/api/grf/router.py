@@ -1,0 +1,49 @@
+"""``POST /v1/grf/decompositions``: the GRF of a trajectory split by cause."""
+
+from __future__ import annotations
+
+import numpy as np
+from fastapi import APIRouter, Request
+
+from ...dynamics import load_model, load_urdf
+from ...grf import decompose_grf
+from ..batch import csv_response, run_batch, wants_csv
+from ..common import XY, to_subject
+from ..limits import BatchOf
+from ..problems import Problem
+from .schemas import Components, GRFDecomposition, GRFDecompositionRequest
+
+router = APIRouter(prefix="/v1/grf", tags=["grf"], responses={422: {"model": Problem}, 413: {"model": Problem}})
+GRFBatch = BatchOf(GRFDecompositionRequest, "GRFDecompositionBatch")
+
+
+def _xy(a) -> XY:
+    return XY(x_N=np.asarray(a)[:, 0].tolist(), y_N=np.asarray(a)[:, 1].tolist())
+
+
+def decompose(req: GRFDecompositionRequest) -> GRFDecomposition:
+    gm = load_model(req.model, to_subject(req.subject)) if isinstance(req.model, str) else load_urdf(req.model.urdf)
+    tr = req.trajectory
+    d = decompose_grf(gm, tr.time_s, tr.q_rad, tr.v_rad_per_s, tr.a_rad_per_s2, tr.tau_N_m)
+    return GRFDecomposition(total=_xy(d.total), components=Components(gravity=_xy(d.gravity), velocity=_xy(d.velocity),
+                                                                      actuators={k: _xy(v) for k, v in d.joints.items()}),
+                            joint_names=list(gm.joint_names), tau_source=d.tau_source, derivatives=d.derivatives,
+                            contact_model=d.contact_model, split_residual_N=d.split_residual_N,
+                            dynamic_vs_kinematic_N=d.dynamic_vs_kinematic_N)
+
+
+@router.post("/decompositions", operation_id="grf-decompose", summary="Split a trajectory's GRF by cause",
+             response_model=GRFDecomposition | GRFBatch.response,
+             responses={200: {"content": {"text/csv": {}}, "description": "JSON, or one tidy CSV with Accept: text/csv"}})
+def decompose_endpoint(body: GRFBatch.body, request: Request):
+    if isinstance(body, GRFBatch.request):
+        return run_batch(body.cases, decompose, GRFBatch)
+    out = decompose(body)
+    if wants_csv(request):
+        cols = {"time_s": body.trajectory.time_s, "total_x_N": out.total.x_N, "total_y_N": out.total.y_N,
+                "gravity_x_N": out.components.gravity.x_N, "gravity_y_N": out.components.gravity.y_N,
+                "velocity_x_N": out.components.velocity.x_N, "velocity_y_N": out.components.velocity.y_N}
+        for j, v in out.components.actuators.items():
+            cols[f"{j}_x_N"], cols[f"{j}_y_N"] = v.x_N, v.y_N
+        return csv_response(cols, "grf_decomposition.csv")
+    return out

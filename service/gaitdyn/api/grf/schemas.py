@@ -1,0 +1,62 @@
+"""Schemas of ``POST /v1/grf/decompositions``."""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal
+
+from pydantic import Field, model_validator
+
+from ..common import XY, Finite, RequestModel, ResponseModel, SubjectIn
+
+MAX_GRF_SAMPLES = 2000
+Num = Finite(ge=-1e6, le=1e6)
+Row = Annotated[list[Num], Field(min_length=1, max_length=64)]
+
+
+class UrdfModelIn(RequestModel):
+    urdf: str = Field(max_length=200_000, description="a planar URDF (revolute joints about z, rooted at the stance "
+                                                      "contact); parsed without resolving entities or external "
+                                                      "references")
+
+
+class TrajectoryIn(RequestModel):
+    time_s: list[Finite(ge=-1e4, le=1e4)] = Field(min_length=1, max_length=MAX_GRF_SAMPLES)
+    q_rad: list[Row] = Field(min_length=1, max_length=MAX_GRF_SAMPLES,
+                             description="one list per sample, in the model's joint order (GET /v1/models/{model})")
+    v_rad_per_s: list[Row] | None = Field(None, max_length=MAX_GRF_SAMPLES)
+    a_rad_per_s2: list[Row] | None = Field(None, max_length=MAX_GRF_SAMPLES)
+    tau_N_m: list[Row] | None = Field(None, max_length=MAX_GRF_SAMPLES,
+                                      description="joint torques; omitted: from inverse dynamics of the trajectory")
+
+    @model_validator(mode="after")
+    def _lengths(self):
+        n = len(self.time_s)
+        for name in ("q_rad", "v_rad_per_s", "a_rad_per_s2", "tau_N_m"):
+            v = getattr(self, name)
+            if v is not None and len(v) != n:
+                raise ValueError(f"{name} must have one row per time sample ({n}), got {len(v)}")
+        return self
+
+
+class GRFDecompositionRequest(RequestModel):
+    model: Literal["ip", "hat", "biped7"] | UrdfModelIn = Field("hat", description="a built-in model rooted at its "
+                                                                                   "stance contact, or a caller's URDF")
+    subject: SubjectIn = Field(default_factory=SubjectIn, description="for built-in models")
+    trajectory: TrajectoryIn
+
+
+class Components(ResponseModel):
+    gravity: XY
+    velocity: XY = Field(description="centripetal and Coriolis part")
+    actuators: dict[str, XY] = Field(description="each joint torque's part, keyed by joint name")
+
+
+class GRFDecomposition(ResponseModel):
+    total: XY
+    components: Components
+    joint_names: list[str]
+    tau_source: Literal["given", "inverse_dynamics"]
+    derivatives: str
+    contact_model: str
+    split_residual_N: float = Field(description="max |total − Σ components| [N]")
+    dynamic_vs_kinematic_N: float = Field(description="max |GRF the torques produce − GRF the kinematics need| [N]")

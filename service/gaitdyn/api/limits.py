@@ -1,0 +1,48 @@
+"""Request limits and the batch wrapper: ``{"cases": [...]}`` next to a single case on the same path."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Annotated, Any, Union
+
+from pydantic import Discriminator, Field, Tag, TypeAdapter, ValidationError, create_model
+
+from .common import RequestModel, ResponseModel
+
+__all__ = ["BatchOf", "MAX_CASES"]
+
+#: Cases per batch; with the per-case sample limits this bounds the CPU time of any schema-valid request.
+MAX_CASES = 50
+
+
+def _kind(v: Any) -> str:
+    return "batch" if isinstance(v, dict) and "cases" in v else "single"
+
+
+@dataclass(frozen=True)
+class _Batch:
+    item: type
+    request: type
+    response: type
+    body: Any                     # the endpoint's body annotation: single | batch, told apart by "cases"
+    adapter: TypeAdapter
+
+    def validate_case(self, case: Any):
+        return self.adapter.validate_python(case)
+
+
+def BatchOf(item: type, name: str) -> _Batch:
+    """Each case is validated on its own, so one bad case becomes one problem in ``results`` and loses nothing."""
+    req = create_model(name + "Request", __base__=RequestModel,
+                       cases=(list[dict[str, Any]],
+                              Field(min_length=1, max_length=MAX_CASES,
+                                    description=f"1 to {MAX_CASES} cases (each a {item.__name__}), computed in order",
+                                    json_schema_extra={"items": {"$ref": f"#/components/schemas/{item.__name__}"}})))
+    resp = create_model(name, __base__=ResponseModel,
+                        results=(list[dict[str, Any]], Field(description="one result or one problem per case, "
+                                                                         "in order")))
+    body = Annotated[Union[Annotated[item, Tag("single")], Annotated[req, Tag("batch")]], Discriminator(_kind)]
+    return _Batch(item, req, resp, body, TypeAdapter(item))
+
+
+__all__ += ["ValidationError"]

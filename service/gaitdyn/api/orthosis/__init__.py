@@ -1,0 +1,1 @@
+"""orthosis endpoints."""

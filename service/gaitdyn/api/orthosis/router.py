@@ -1,0 +1,103 @@
+"""``POST /v1/orthosis/torque-specifications``: servomotor specification for each hip and knee."""
+
+from __future__ import annotations
+
+from dataclasses import asdict, replace
+
+import numpy as np
+from fastapi import APIRouter, Request
+
+from ... import __version__
+from ...orthosis import ClinicalKinematics, FarrellOptions, MotorData, specify_torque
+from ..batch import csv_response, finite_or_none, run_batch, wants_csv
+from ..common import to_subject
+from ..limits import BatchOf
+from ..problems import Problem
+from .schemas import FootOut, JointOut, TorqueSpecification, TorqueSpecificationRequest
+
+router = APIRouter(prefix="/v1/orthosis", tags=["orthosis"],
+                   responses={422: {"model": Problem}, 413: {"model": Problem}})
+OrthosisBatch = BatchOf(TorqueSpecificationRequest, "TorqueSpecificationBatch")
+
+
+def _l(a) -> list:
+    return [finite_or_none(x) if not np.isfinite(x) else float(x) for x in np.asarray(a, float)]
+
+
+def specify(req: TorqueSpecificationRequest) -> TorqueSpecification:
+    kin = None
+    if req.kinematics is not None:
+        k = req.kinematics
+        tilt = tuple(k.trunk_tilt_deg) if k.trunk_tilt_deg is not None else (req.trunk_tilt_deg or 0.0)
+        kin = ClinicalKinematics(tuple(k.hip_flexion_deg), tuple(k.knee_flexion_deg),
+                                 None if k.ankle_dorsiflexion_deg is None else tuple(k.ankle_dorsiflexion_deg),
+                                 None if k.left_hip_flexion_deg is None else tuple(k.left_hip_flexion_deg),
+                                 None if k.left_knee_flexion_deg is None else tuple(k.left_knee_flexion_deg),
+                                 None if k.left_ankle_dorsiflexion_deg is None else tuple(k.left_ankle_dorsiflexion_deg),
+                                 tilt, None if k.time_s is None else tuple(k.time_s), source="given")
+    elif req.trunk_tilt_deg is not None:
+        from ...orthosis import winter_stride
+        kin = replace(winter_stride(), trunk_tilt_deg=req.trunk_tilt_deg)
+    farrell = None
+    if req.farrell is not None:
+        farrell = FarrellOptions(**req.farrell.model_dump(),
+                                 friction_coefficient=req.friction_coefficient if req.friction_in_farrell_split else 0.0)
+    motor = None if req.motor is None else MotorData(**req.motor.model_dump())
+    measured = None if req.measured_grf is None else req.measured_grf.model_dump()
+    subject = None if req.subject is None else to_subject(req.subject)
+    r = specify_torque(subject, kin, cadence_cycles_per_min=req.cadence_cycles_per_min, method=req.method,
+                       double_support=req.double_support, friction_coefficient=req.friction_coefficient,
+                       measured_grf=measured, motor=motor, ground_slope_deg=req.ground_slope_deg,
+                       filter_cutoff_hz=req.filter_cutoff_hz, samples=req.samples,
+                       double_support_percent=req.double_support_percent, farrell=farrell, springs=req.springs,
+                       sensitivity=req.sensitivity)
+    joints = {}
+    for name, jr in r.joints.items():
+        s = jr.spec
+        motor_out = None if jr.motor is None else {
+            "motor_torque_N_m": _l(jr.motor.motor_torque_N_m), "motor_speed_rad_per_s": _l(jr.motor.motor_speed_rad_per_s),
+            "rms_motor_torque_N_m": jr.motor.rms_motor_torque_N_m, "peak_motor_torque_N_m": jr.motor.peak_motor_torque_N_m,
+            "peak_motor_speed_rad_per_s": jr.motor.peak_motor_speed_rad_per_s,
+            "within_continuous": jr.motor.within_continuous, "within_peak": jr.motor.within_peak,
+            "within_speed": jr.motor.within_speed, "fraction_of_samples_inside": jr.motor.fraction_of_samples_inside}
+        spring = None if jr.spring is None else {
+            "stiffness_N_m_per_rad": jr.spring.stiffness_N_m_per_rad, "rest_angle_rad": jr.spring.rest_angle_rad,
+            "rms_torque_without_N_m": jr.spring.rms_torque_without_N_m,
+            "rms_torque_with_N_m": jr.spring.rms_torque_with_N_m, "peak_torque_with_N_m": jr.spring.peak_torque_with_N_m}
+        joints[name] = JointOut(torque_N_m=_l(s.torque_N_m), angular_velocity_rad_per_s=_l(s.angular_velocity_rad_per_s),
+                                power_W=_l(s.power_W), angle_rad=_l(jr.angle_rad), peak_torque_N_m=s.peak_torque_N_m,
+                                rms_torque_N_m=s.rms_torque_N_m, peak_torque_N_m_per_kg=s.peak_torque_N_m_per_kg,
+                                rms_torque_N_m_per_kg=s.rms_torque_N_m_per_kg, peak_speed_rad_per_s=s.peak_speed_rad_per_s,
+                                peak_power_W=s.peak_power_W, positive_work_J=s.positive_work_J,
+                                negative_work_J=s.negative_work_J, energy_per_step_J=s.energy_per_step_J,
+                                motor=motor_out, spring=spring)
+    feet = {side: FootOut(grf_x_N=_l(f["grf_x_N"]), grf_y_N=_l(f["grf_y_N"]), cop_x_m=_l(f["cop_x_m"]),
+                          weight_fraction=_l(f["weight_fraction"])) for side, f in r.feet.items()}
+    return TorqueSpecification(
+        method=r.method, double_support=r.double_support, cadence_cycles_per_min=r.cadence_cycles_per_min,
+        cycle_time_s=r.cycle_time_s, gait_cycle_percent=_l(r.gait_cycle_percent), joints=joints, feet=feet,
+        residual_force_x_N=_l(r.residual_force_N[:, 0]), residual_force_y_N=_l(r.residual_force_N[:, 1]),
+        residual_moment_N_m=_l(r.residual_moment_N_m), body_mass_kg=r.body_mass_kg,
+        total_positive_work_per_step_J=r.total_positive_work_per_step_J, closure_gaps_deg=r.closure_gaps_deg,
+        filter_cutoff_hz=r.filter_cutoff_hz, feet_source=r.feet_source, kinematics_source=r.kinematics_source,
+        assumptions=r.assumptions, warnings=r.warnings, sensitivity=r.sensitivity, software_version=__version__)
+
+
+@router.post("/torque-specifications", operation_id="orthosis-specify-torque",
+             summary="Servomotor torque specification for each hip and knee",
+             response_model=TorqueSpecification | OrthosisBatch.response,
+             responses={200: {"content": {"text/csv": {}}, "description": "JSON, or one tidy CSV with Accept: text/csv"}})
+def specify_endpoint(body: OrthosisBatch.body, request: Request):
+    if isinstance(body, OrthosisBatch.request):
+        return run_batch(body.cases, specify, OrthosisBatch)
+    out = specify(body)
+    if wants_csv(request):
+        cols = {"gait_cycle_percent": out.gait_cycle_percent}
+        for j, v in out.joints.items():
+            cols[f"{j}_torque_N_m"], cols[f"{j}_angular_velocity_rad_per_s"], cols[f"{j}_power_W"] = (
+                v.torque_N_m, v.angular_velocity_rad_per_s, v.power_W)
+        for side, f in out.feet.items():
+            for k in ("grf_x_N", "grf_y_N", "cop_x_m", "weight_fraction"):
+                cols[f"{side}_{k}"] = getattr(f, k)
+        return csv_response(cols, "torque_specification.csv")
+    return out

@@ -1,0 +1,141 @@
+"""Schemas of ``POST /v1/orthosis/torque-specifications``."""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal
+
+from pydantic import Field, model_validator
+
+from ..common import Finite, RequestModel, ResponseModel, SubjectIn
+
+MAX_ANGLE_SAMPLES = 1000
+MAX_OUTPUT_SAMPLES = 1001
+Angle = Finite(ge=-180.0, le=180.0)
+Angles = Annotated[list[Angle], Field(min_length=20, max_length=MAX_ANGLE_SAMPLES)]
+
+
+class KinematicsIn(RequestModel):
+    """Angle histories over one gait cycle from right initial contact, degrees (flexion/dorsiflexion +), sampled
+    uniformly over 0–100 % inclusive unless ``time_s`` is given. Hip flexion is the thigh relative to the trunk
+    (Farrell's hip angle). Omitted ``left_*``: the right side shifted by half a cycle."""
+
+    hip_flexion_deg: Angles
+    knee_flexion_deg: Angles
+    ankle_dorsiflexion_deg: Angles | None = None
+    left_hip_flexion_deg: Angles | None = None
+    left_knee_flexion_deg: Angles | None = None
+    left_ankle_dorsiflexion_deg: Angles | None = None
+    trunk_tilt_deg: Angles | None = Field(None, description="per-sample trunk tilt (backward lean +) [deg]")
+    time_s: Annotated[list[Finite(ge=0.0, le=1e3)], Field(min_length=20, max_length=MAX_ANGLE_SAMPLES)] | None = None
+
+    @model_validator(mode="after")
+    def _lengths(self):
+        n = len(self.hip_flexion_deg)
+        for name in ("knee_flexion_deg", "ankle_dorsiflexion_deg", "left_hip_flexion_deg", "left_knee_flexion_deg",
+                     "left_ankle_dorsiflexion_deg", "trunk_tilt_deg", "time_s"):
+            v = getattr(self, name)
+            if v is not None and len(v) != n:
+                raise ValueError(f"{name} must have {n} samples like hip_flexion_deg, got {len(v)}")
+        return self
+
+
+class FootGRFIn(RequestModel):
+    grf_x_N: Annotated[list[Finite(ge=-1e4, le=1e4)], Field(min_length=20, max_length=MAX_ANGLE_SAMPLES)]
+    grf_y_N: Annotated[list[Finite(ge=-1e4, le=1e4)], Field(min_length=20, max_length=MAX_ANGLE_SAMPLES)]
+    cop_x_m: Annotated[list[Finite(ge=-1.0, le=1.0)], Field(min_length=20, max_length=MAX_ANGLE_SAMPLES,
+                                                           description="COP forward of that foot's ankle [m]")]
+
+
+class MeasuredGRFIn(RequestModel):
+    right: FootGRFIn
+    left: FootGRFIn
+
+
+class MotorIn(RequestModel):
+    gear_ratio: Finite(ge=1.0, le=1000.0, description="joint torque = ratio × motor torque")
+    efficiency: Finite(gt=0.0, le=1.0) = 0.9
+    rated_torque_N_m: Finite(gt=0.0, le=1e3, description="continuous, motor side [N·m]") | None = None
+    peak_torque_N_m: Finite(gt=0.0, le=1e3, description="motor side [N·m]") | None = None
+    max_speed_rad_per_s: Finite(gt=0.0, le=1e5, description="motor side [rad/s]") | None = None
+
+
+class FarrellOptionsIn(RequestModel):
+    derivatives: Literal["central_differences", "spline"] = "central_differences"
+    foot_rates: Literal["zero", "differentiated"] = "zero"
+    trunk_rate: Literal["listing", "constant"] = "listing"
+    foot_law: Literal["quadratic", "linear"] = "quadratic"
+    bsolu_lengths: Literal["right_leg", "own_leg"] = "right_leg"
+    restoring_force: Literal["both_feet", "split"] = "both_feet"
+    fraceq: Literal["listing", "exact"] = "listing"
+
+
+class TorqueSpecificationRequest(RequestModel):
+    subject: SubjectIn | None = Field(None, description="default: reference subject (farrell preset for "
+                                                        "method=farrell)")
+    kinematics: KinematicsIn | None = Field(None, description="default: Winter's Appendix A stride")
+    cadence_cycles_per_min: Finite(ge=10.0, le=120.0, description="gait cycles per minute (1 cycle = 2 steps); "
+                                                                  "default from time_s or Winter's 60.8") | None = None
+    trunk_tilt_deg: Finite(ge=-45.0, le=45.0, description="constant trunk tilt, backward lean + [deg]") | None = None
+    method: Literal["dynamic", "farrell"] = "dynamic"
+    double_support: Literal["smooth_transition", "min_torque", "measured"] = "smooth_transition"
+    double_support_percent: Finite(ge=1.0, le=25.0, description="each double support [% of the cycle]") = 12.0
+    friction_coefficient: Finite(ge=0.0, le=2.0) = 0.8
+    measured_grf: MeasuredGRFIn | None = None
+    ground_slope_deg: Finite(ge=-15.0, le=15.0, description="uphill + [deg]") = 0.0
+    filter_cutoff_hz: Finite(ge=1.0, le=50.0, description="periodic zero-lag low-pass [Hz]; null: off") | None = 6.0
+    samples: int = Field(101, ge=21, le=MAX_OUTPUT_SAMPLES, strict=True, description="output samples, 0–100 %")
+    motor: MotorIn | None = Field(None, description="applied to hips and knees")
+    springs: bool = True
+    sensitivity: bool = Field(False, description="peaks at cadence ±10 % and segment masses ±10 % (4 more runs)")
+    farrell: FarrellOptionsIn | None = None
+    friction_in_farrell_split: bool = Field(False, description="use friction_coefficient in the farrell 'split' "
+                                                               "reading (Eq 3); the listing never uses it")
+
+
+class JointOut(ResponseModel):
+    torque_N_m: list[float] = Field(description="generalised force of the clinical angle (flexion/dorsiflexion +)")
+    angular_velocity_rad_per_s: list[float]
+    power_W: list[float] = Field(description="torque × angular velocity (+: the motor delivers energy)")
+    angle_rad: list[float]
+    peak_torque_N_m: float
+    rms_torque_N_m: float
+    peak_torque_N_m_per_kg: float
+    rms_torque_N_m_per_kg: float
+    peak_speed_rad_per_s: float
+    peak_power_W: float
+    positive_work_J: float = Field(description="per stride")
+    negative_work_J: float = Field(description="per stride (≤ 0)")
+    energy_per_step_J: float
+    motor: dict | None = None
+    spring: dict | None = None
+
+
+class FootOut(ResponseModel):
+    grf_x_N: list[float]
+    grf_y_N: list[float]
+    cop_x_m: list[float] = Field(description="COP forward of the ankle [m] (dynamic); world x (farrell)")
+    weight_fraction: list[float]
+
+
+class TorqueSpecification(ResponseModel):
+    method: str
+    double_support: str | None
+    cadence_cycles_per_min: float
+    cycle_time_s: float
+    gait_cycle_percent: list[float]
+    joints: dict[Literal["right_hip", "right_knee", "left_hip", "left_knee", "right_ankle", "left_ankle"], JointOut]
+    feet: dict[Literal["right", "left"], FootOut]
+    residual_force_x_N: list[float]
+    residual_force_y_N: list[float]
+    residual_moment_N_m: list[float] = Field(description="whole-body residual of the prescribed motion (farrell: "
+                                                         "the trunk residual the listing books on the trunk)")
+    body_mass_kg: float
+    total_positive_work_per_step_J: float
+    closure_gaps_deg: dict[str, float]
+    filter_cutoff_hz: float | None
+    feet_source: str
+    kinematics_source: str
+    assumptions: list[str]
+    warnings: list[str]
+    sensitivity: dict | None = None
+    software_version: str

@@ -1,0 +1,126 @@
+"""Schemas of ``POST /v1/stance/simulations`` (McGrath et al. 2015 IP/HAT stance step)."""
+
+from __future__ import annotations
+
+from typing import Literal
+
+from pydantic import Field, model_validator
+
+from ...stance.presets import CADENCE_RANGE, STEP_LENGTH_RANGE
+from ..common import Finite, RequestModel, ResponseModel, SubjectIn
+
+MAX_STANCE_SAMPLES = 2001
+
+
+class GaitIn(RequestModel):
+    """A walking preset (slow/natural/fast: assumed values for the 1.80 m subject, Froude-scaled to the subject's
+    height) or an explicit cadence and step length."""
+
+    preset: Literal["slow", "natural", "fast"] | None = None
+    cadence_steps_per_min: Finite(ge=CADENCE_RANGE[0], le=CADENCE_RANGE[1], description="[steps/min]") | None = None
+    step_length_m: Finite(ge=STEP_LENGTH_RANGE[0], le=STEP_LENGTH_RANGE[1], description="[m]") | None = None
+
+    @model_validator(mode="after")
+    def _one_way(self):
+        explicit = self.cadence_steps_per_min is not None or self.step_length_m is not None
+        if self.preset is not None and explicit:
+            raise ValueError("give either preset or cadence_steps_per_min + step_length_m, not both")
+        if self.preset is None and (self.cadence_steps_per_min is None or self.step_length_m is None):
+            raise ValueError("give a preset, or both cadence_steps_per_min and step_length_m")
+        return self
+
+
+class IntegratorIn(RequestModel):
+    method: Literal["taylor2", "rk4", "dop853"] = "dop853"
+    dt_s: Finite(ge=1e-4, le=1e-2, description="fixed step [s] for taylor2/rk4 (default 0.001); omit for dop853") | None = None
+
+    @model_validator(mode="after")
+    def _dt(self):
+        if self.method == "dop853" and self.dt_s is not None:
+            raise ValueError("dop853 chooses its own steps: omit dt_s")
+        return self
+
+
+class StanceSimulationRequest(RequestModel):
+    model: Literal["ip", "hat"] = Field("hat", description="ip: leg + point mass at the hip; hat: leg + HAT")
+    subject: SubjectIn = Field(default_factory=SubjectIn)
+    gait: GaitIn = Field(default_factory=lambda: GaitIn(preset="natural"))
+    integrator: IntegratorIn = Field(default_factory=IntegratorIn)
+    samples: int = Field(101, ge=2, le=MAX_STANCE_SAMPLES, strict=True,
+                         description="points resampled uniformly in time over the step, both ends included")
+    compare_to_normative: bool = Field(False, description="add Table 1(b/c)-style comparison with Schwartz 2008 "
+                                                          "(children) in SD units")
+
+
+class StanceSummary(ResponseModel):
+    initial_angle_rad: float = Field(description="θ0 from 2 l sin θ0 = step length [rad]")
+    initial_angular_velocity_rad_per_s: float = Field(description="θ̇0 from the shooting [rad/s] (negative: forward)")
+    final_angular_velocity_rad_per_s: float
+    step_time_s: float
+    step_length_m: float
+    cadence_steps_per_min: float
+    walking_speed_m_per_s: float
+    mean_vertical_grf_bw: float = Field(description="time mean of the vertical GRF over the step [body weights]")
+    peak_vertical_grf_bw: float
+    min_vertical_grf_bw: float
+    peak_hip_moment_N_m: float = Field(description="max |M| [N·m] (0 for the IP)")
+    aba_calls: int
+    integrations: int
+
+
+class StanceCurves(ResponseModel):
+    time_s: list[float]
+    step_percent: list[float]
+    gait_cycle_percent: list[float] = Field(description="5 % to 55 % of the gait cycle")
+    theta_rad: list[float] = Field(description="leg angle from vertical, counter-clockwise + [rad]")
+    theta_dot_rad_per_s: list[float]
+    theta_ddot_rad_per_s2: list[float]
+    hip_position_x_m: list[float]
+    hip_position_y_m: list[float]
+    hip_velocity_x_m_per_s: list[float]
+    hip_velocity_y_m_per_s: list[float]
+    com_position_x_m: list[float]
+    com_position_y_m: list[float]
+    com_velocity_x_m_per_s: list[float]
+    com_velocity_y_m_per_s: list[float]
+    grf_x_N: list[float]
+    grf_y_N: list[float]
+    grf_x_bw: list[float]
+    grf_y_bw: list[float]
+    grf_gravitational_x_N: list[float]
+    grf_gravitational_y_N: list[float]
+    grf_centripetal_x_N: list[float]
+    grf_centripetal_y_N: list[float]
+    grf_muscular_x_N: list[float] = Field(description="hip moment's part (zeros for the IP)")
+    grf_muscular_y_N: list[float]
+    hip_moment_N_m: list[float] = Field(description="McGrath's M, flexion positive: extensor at the start")
+    hip_moment_N_m_per_kg: list[float]
+
+
+class StanceChecks(ResponseModel):
+    rnea_pivot_torque_N_m: float = Field(description="max |pivot torque| from RNEA of the simulated motion (≈ 0)")
+    rnea_hip_moment_residual_N_m: float
+    grf_split_residual_N: float
+    grf_newton_vs_rnea_N: float
+    energy_drift_relative: float | None = Field(description="IP only: max |E − E0| / E0")
+    arc_end_error_rad: float
+    step_time_error_s: float
+
+
+class ResolvedInputs(ResponseModel):
+    model: str
+    subject: dict
+    gait: dict
+    integrator: dict
+    samples: int
+    software_version: str
+
+
+class StanceSimulation(ResponseModel):
+    success: bool
+    message: str
+    summary: StanceSummary
+    curves: StanceCurves
+    checks: StanceChecks
+    normative_comparison: dict | None = Field(None, description="RMS (model − mean)/SD, whole step and quarters")
+    inputs: ResolvedInputs
