@@ -64,6 +64,11 @@ class GaitdynMiddleware:
                 if not hmac.compare_digest(given, self.api_key):
                     return await reply(401, "Unauthorized", "a valid X-API-Key header is required",
                                        field="X-API-Key")
+            ctype = headers.get("content-type", "")
+            if scope.get("method") == "POST" and path.startswith("/v1") and ctype and \
+                    not ctype.split(";")[0].strip().lower().endswith(("/json", "+json")):
+                return await reply(415, "Unsupported media type", f"send JSON (got {ctype.split(';')[0]!r})",
+                                   field="Content-Type", allowed="application/json")
             length = headers.get("content-length")
             if length is not None and length.isdigit() and int(length) > self.max_body:
                 return await reply(413, "Request body too large", f"the body exceeds {self.max_body} bytes",

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 from fastapi import FastAPI, Request
 from fastapi.exceptions import RequestValidationError
 from fastapi.responses import JSONResponse
@@ -10,7 +12,7 @@ from starlette.exceptions import HTTPException as StarletteHTTPException
 
 from ..errors import GaitdynError, InvalidBody
 
-__all__ = ["Problem", "install_problem_handlers", "PROBLEM_MEDIA_TYPE", "problem_body", "validation_problem"]
+__all__ = ["Problem", "install_problem_handlers", "PROBLEM_MEDIA_TYPE", "problem_body", "validation_problem", "relocate"]
 
 PROBLEM_MEDIA_TYPE = "application/problem+json"
 
@@ -28,6 +30,19 @@ class Problem(BaseModel):
     allowed: str | None = Field(None, description="accepted values or range")
 
 
+def relocate(exc: GaitdynError, where: Callable[[str], str]) -> GaitdynError:
+    """The same error with its field renamed to the request's path (e.g. ``q_rad`` → ``trajectory.q_rad``)."""
+    import dataclasses
+    for attr in ("argument", "element", "parameter"):
+        if hasattr(exc, attr):
+            old = getattr(exc, attr)
+            new = where(old)
+            if attr == "element" and new != old:       # keep the URDF element inside the reason
+                return dataclasses.replace(exc, element=new, reason=f"{old}: {exc.reason}")
+            return dataclasses.replace(exc, **{attr: new})
+    return exc
+
+
 def problem_body(exc: GaitdynError, prefix: str = "") -> dict:
     """The 422 problem of a GaitdynError, with its field path (``prefix`` for batch items)."""
     d = exc.to_dict()
@@ -38,8 +53,10 @@ def problem_body(exc: GaitdynError, prefix: str = "") -> dict:
         field, title, allowed = f"{field}.{exc.field}", "Invalid body parameter", exc.allowed or None
     elif d["type"] == "InfeasibleGait":
         field, title, allowed = d["parameter"], "Infeasible set-up", d.get("feasible_range") or None
+    elif d["type"] == "InvalidModel":
+        field, title, allowed = exc.element, "Invalid model", None
     else:
-        field, title, allowed = d.get("element") or d.get("argument") or d.get("operation"), "Invalid input", None
+        field, title, allowed = d.get("argument") or d.get("operation"), "Invalid input", None
     if prefix:
         field = f"{prefix}.{field}" if field else prefix
     body = {"type": "about:blank", "title": title, "status": 422, "detail": str(exc), "field": field,
@@ -50,6 +67,7 @@ def problem_body(exc: GaitdynError, prefix: str = "") -> dict:
 
 
 _LOC_NOISE = {"body", "query", "path", "single", "batch", "function-after", "function-before"}
+_TYPE_TAGS = {"float", "int", "bool", "str", "none", "nullable", "constrained-float", "literal", "dict", "list"}
 
 
 def _loc(loc) -> str:
@@ -57,8 +75,7 @@ def _loc(loc) -> str:
     parts = []
     for p in loc:
         s = str(p)
-        if s in _LOC_NOISE or s[:1].isupper() or s.startswith(("list[", "dict[", "float", "int", "bool", "str",
-                                                                 "literal[", "nullable")):
+        if s in _LOC_NOISE or s in _TYPE_TAGS or s[:1].isupper() or "[" in s:
             continue
         parts.append(s)
     return ".".join(parts)

@@ -10,7 +10,8 @@ from ...grf import decompose_grf
 from ..batch import csv_response, run_batch, wants_csv
 from ..common import XY, to_subject
 from ..limits import BatchOf
-from ..problems import Problem
+from ...errors import GaitdynError
+from ..problems import Problem, relocate
 from .schemas import Components, GRFDecomposition, GRFDecompositionRequest
 
 router = APIRouter(prefix="/v1/grf", tags=["grf"], responses={422: {"model": Problem}, 413: {"model": Problem}})
@@ -21,7 +22,22 @@ def _xy(a) -> XY:
     return XY(x_N=np.asarray(a)[:, 0].tolist(), y_N=np.asarray(a)[:, 1].tolist())
 
 
+def _where(name: str) -> str:
+    if name in ("time_s", "q_rad", "v_rad_per_s", "a_rad_per_s2", "tau_N_m"):
+        return f"trajectory.{name}"
+    if name == "model" or name.startswith(("urdf", "robot", "link", "joint")):
+        return "model.urdf" if name != "model" else "model"
+    return name
+
+
 def decompose(req: GRFDecompositionRequest) -> GRFDecomposition:
+    try:
+        return _decompose(req)
+    except GaitdynError as exc:
+        raise relocate(exc, _where) from None
+
+
+def _decompose(req: GRFDecompositionRequest) -> GRFDecomposition:
     gm = load_model(req.model, to_subject(req.subject)) if isinstance(req.model, str) else load_urdf(req.model.urdf)
     tr = req.trajectory
     d = decompose_grf(gm, tr.time_s, tr.q_rad, tr.v_rad_per_s, tr.a_rad_per_s2, tr.tau_N_m)

@@ -12,7 +12,8 @@ from ...orthosis import ClinicalKinematics, FarrellOptions, MotorData, specify_t
 from ..batch import csv_response, finite_or_none, run_batch, wants_csv
 from ..common import to_subject
 from ..limits import BatchOf
-from ..problems import Problem
+from ...errors import GaitdynError
+from ..problems import Problem, relocate
 from .schemas import FootOut, JointOut, TorqueSpecification, TorqueSpecificationRequest
 
 router = APIRouter(prefix="/v1/orthosis", tags=["orthosis"],
@@ -24,7 +25,22 @@ def _l(a) -> list:
     return [finite_or_none(x) if not np.isfinite(x) else float(x) for x in np.asarray(a, float)]
 
 
+_KIN = {"hip_flexion_deg", "knee_flexion_deg", "ankle_dorsiflexion_deg", "left_hip_flexion_deg",
+        "left_knee_flexion_deg", "left_ankle_dorsiflexion_deg", "trunk_tilt_deg", "time_s"}
+
+
+def _where(name: str) -> str:
+    return f"kinematics.{name}" if name in _KIN else name
+
+
 def specify(req: TorqueSpecificationRequest) -> TorqueSpecification:
+    try:
+        return _specify(req)
+    except GaitdynError as exc:
+        raise relocate(exc, _where) from None
+
+
+def _specify(req: TorqueSpecificationRequest) -> TorqueSpecification:
     kin = None
     if req.kinematics is not None:
         k = req.kinematics
