@@ -114,3 +114,17 @@ def test_unknown_path_and_method(client):
     r = client.get(STANCE)
     assert r.status_code == 405 and r.headers["content-type"].startswith("application/problem+json")
     assert "allow" in {k.lower() for k in r.headers}
+
+
+def test_runaway_computation_gets_504_and_the_server_stays_healthy():
+    """A schema-valid but heavy request under a tiny budget: the worker is killed at the budget, 504 comes back
+    within budget + 0.5 s, and the next request succeeds (a fresh worker)."""
+    import time
+    with TestClient(create_app(Settings(compute_seconds=0.3))) as c:
+        t = time.perf_counter()
+        r = c.post(ORTHO, json={"double_support": "min_torque", "sensitivity": True, "samples": 1001})
+        elapsed = time.perf_counter() - t
+        assert r.status_code == 504 and r.headers["content-type"].startswith("application/problem+json")
+        assert elapsed < 0.3 + 0.5
+        assert c.post(STANCE, json={"model": "ip", "samples": 3}).status_code == 200
+        assert c.get("/readyz").status_code == 200

@@ -86,3 +86,15 @@ def test_unknown_model():
     with pytest.raises(InvalidBody) as ei:
         build_body("biped5")
     assert ei.value.field == "name" and "biped7" in ei.value.allowed
+
+
+def test_errors_pickle_across_processes():
+    """The service computes in a process pool: every error must survive pickling with its fields."""
+    import pickle
+
+    from gaitdyn.errors import InfeasibleGait, InvalidInput, InvalidModel, NumericalFailure
+    for e in (InvalidInput("q", "bad"), InvalidBody("leg", "mass_kg", -1.0, "out of range", "0 to 1"),
+              InfeasibleGait("gait.step_length_m", 3.0, "too long", "0 to 1.9 m"), InvalidModel("urdf", "broken"),
+              NumericalFailure("aba", "nan")):
+        back = pickle.loads(pickle.dumps(e))
+        assert back == e and str(back) == str(e) and type(back) is type(e)

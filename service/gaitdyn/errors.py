@@ -20,6 +20,13 @@ __all__ = ["GaitdynError", "InvalidBody", "InvalidModel", "InvalidInput", "Infea
 class GaitdynError(Exception):
     """Base class of the errors gaitdyn raises deliberately."""
 
+    def __reduce__(self):
+        """Pickle by fields (the errors cross process boundaries in the service's compute pool)."""
+        from dataclasses import fields, is_dataclass
+        if is_dataclass(self):
+            return (type(self), tuple(getattr(self, f.name) for f in fields(self)))
+        return super().__reduce__()
+
     def to_dict(self) -> dict:
         return {"type": type(self).__name__, "detail": str(self)}
 

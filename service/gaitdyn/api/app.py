@@ -14,6 +14,7 @@ from . import health, models_router, presets_router
 from .grf.router import router as grf_router
 from .orthosis.router import router as orthosis_router
 from .stance.router import router as stance_router
+from .compute import ComputePool
 from .middleware import REGISTRY, GaitdynMiddleware
 from .problems import install_problem_handlers
 from .settings import Settings, get_settings
@@ -28,7 +29,17 @@ async def _lifespan(app: FastAPI):
     for name in MODEL_NAMES:          # build and cache the reference models before the first request
         load_model(name)
     health.check_dynamics()
-    yield
+    s = app.state.settings
+    app.state.compute = ComputePool(workers=s.compute_workers, budget_s=s.compute_seconds, isolate=s.isolate_compute)
+    try:                              # warm the compute worker: readiness needs a real computation there too
+        state = app.state.compute.run(health.check_dynamics)
+        health.set_compute_state(bool(state.get("ok")), str(state.get("detail")))
+    except Exception as exc:          # noqa: BLE001 - unready, with the reason, never a crash
+        health.set_compute_state(False, f"compute worker unavailable: {type(exc).__name__}")
+    try:
+        yield
+    finally:
+        app.state.compute.close()
 
 
 def create_app(settings: Settings | None = None) -> FastAPI:
@@ -41,6 +52,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         lifespan=_lifespan,
     )
     settings = settings or get_settings()
+    app.state.settings = settings
     install_problem_handlers(app)
     app.add_middleware(GaitdynMiddleware, max_body_bytes=settings.max_body_bytes, api_key=settings.api_key)
     if settings.cors_origins:

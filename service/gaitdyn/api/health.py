@@ -13,6 +13,11 @@ from .. import __version__
 
 router = APIRouter(tags=["health"])
 _ready: dict[str, object] = {"ok": False, "detail": "no dynamics computation has run yet"}
+_compute: dict[str, object] = {"ok": True, "detail": "in-process"}
+
+
+def set_compute_state(ok: bool, detail: str) -> None:
+    _compute.update(ok=ok, detail=detail)
 
 
 def check_dynamics() -> dict:
@@ -41,5 +46,7 @@ def healthz() -> dict:
             responses={503: {"description": "dynamics not available"}})
 def readyz():
     state = _ready if _ready["ok"] else check_dynamics()
-    body = {"status": "ready" if state["ok"] else "unready", "detail": state["detail"], "version": __version__}
-    return JSONResponse(body, status_code=200 if state["ok"] else 503)
+    ok = bool(state["ok"]) and bool(_compute["ok"])
+    body = {"status": "ready" if ok else "unready", "detail": state["detail"], "compute": _compute["detail"],
+            "version": __version__}
+    return JSONResponse(body, status_code=200 if ok else 503)

@@ -122,6 +122,19 @@ def install_problem_handlers(app: FastAPI) -> None:
             resp.headers[k] = v
         return resp
 
+    from .compute import ComputeTimeout, ComputeUnavailable
+
+    @app.exception_handler(ComputeTimeout)
+    async def _timeout(_: Request, exc: ComputeTimeout) -> JSONResponse:
+        return _problem(504, "Computation time budget exceeded", str(exc), allowed=f"at most {exc.budget_s:g} s "
+                        "of computation per request: reduce samples or cases")
+
+    @app.exception_handler(ComputeUnavailable)
+    async def _unavailable(_: Request, exc: ComputeUnavailable) -> JSONResponse:
+        resp = _problem(503, "Computation unavailable", str(exc))
+        resp.headers["Retry-After"] = "1"
+        return resp
+
     @app.exception_handler(Exception)
     async def _unexpected(_: Request, exc: Exception) -> JSONResponse:   # last resort: no stack trace leaks
         return _problem(500, "Internal error", "the server could not complete the computation")

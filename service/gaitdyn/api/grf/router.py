@@ -48,13 +48,18 @@ def _decompose(req: GRFDecompositionRequest) -> GRFDecomposition:
                             dynamic_vs_kinematic_N=d.dynamic_vs_kinematic_N)
 
 
+def _batch(cases: list) -> dict:
+    """A whole batch is one budgeted task (module level: it must pickle to the compute process)."""
+    return run_batch(cases, decompose, GRFBatch)
+
+
 @router.post("/decompositions", operation_id="grf-decompose", summary="Split a trajectory's GRF by cause",
              response_model=GRFDecomposition | GRFBatch.response,
              responses={200: {"content": {"text/csv": {}}, "description": "JSON, or one tidy CSV with Accept: text/csv"}})
 def decompose_endpoint(body: GRFBatch.body, request: Request):
     if isinstance(body, GRFBatch.request):
-        return run_batch(body.cases, decompose, GRFBatch)
-    out = decompose(body)
+        return request.app.state.compute.run(_batch, body.cases)
+    out = request.app.state.compute.run(decompose, body)
     if wants_csv(request):
         cols = {"time_s": body.trajectory.time_s, "total_x_N": out.total.x_N, "total_y_N": out.total.y_N,
                 "gravity_x_N": out.components.gravity.x_N, "gravity_y_N": out.components.gravity.y_N,

@@ -99,14 +99,19 @@ def _specify(req: TorqueSpecificationRequest) -> TorqueSpecification:
         assumptions=r.assumptions, warnings=r.warnings, sensitivity=r.sensitivity, software_version=__version__)
 
 
+def _batch(cases: list) -> dict:
+    """A whole batch is one budgeted task (module level: it must pickle to the compute process)."""
+    return run_batch(cases, specify, OrthosisBatch)
+
+
 @router.post("/torque-specifications", operation_id="orthosis-specify-torque",
              summary="Servomotor torque specification for each hip and knee",
              response_model=TorqueSpecification | OrthosisBatch.response,
              responses={200: {"content": {"text/csv": {}}, "description": "JSON, or one tidy CSV with Accept: text/csv"}})
 def specify_endpoint(body: OrthosisBatch.body, request: Request):
     if isinstance(body, OrthosisBatch.request):
-        return run_batch(body.cases, specify, OrthosisBatch)
-    out = specify(body)
+        return request.app.state.compute.run(_batch, body.cases)
+    out = request.app.state.compute.run(specify, body)
     if wants_csv(request):
         cols = {"gait_cycle_percent": out.gait_cycle_percent}
         for j, v in out.joints.items():

@@ -62,14 +62,19 @@ def simulate(req: StanceSimulationRequest) -> StanceSimulation:
                             inputs=resolved)
 
 
+def _batch(cases: list) -> dict:
+    """A whole batch is one budgeted task (module level: it must pickle to the compute process)."""
+    return run_batch(cases, simulate, StanceBatch)
+
+
 @router.post("/simulations", operation_id="stance-simulate", summary="Simulate one stance step (IP or HAT)",
              response_model=StanceSimulation | StanceBatch.response,
              responses={200: {"content": {"text/csv": {}}, "description": "the result (JSON or, with Accept: "
                                                                           "text/csv, one tidy CSV of the curves)"}})
 def simulate_endpoint(body: StanceBatch.body, request: Request):
     if isinstance(body, StanceBatch.request):
-        return run_batch(body.cases, simulate, StanceBatch)
-    out = simulate(body)
+        return request.app.state.compute.run(_batch, body.cases)
+    out = request.app.state.compute.run(simulate, body)
     if wants_csv(request):
         return csv_response(out.curves.model_dump(), "stance_simulation.csv")
     return out
