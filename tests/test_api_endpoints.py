@@ -158,3 +158,19 @@ def test_no_nan_or_infinity_token_in_any_response(client):
         assert r.status_code == 200
         json.loads(r.text, parse_constant=lambda c: (_ for _ in ()).throw(AssertionError(c)))
         assert all(math.isfinite(x) for x in r.json().get("curves", {}).get("grf_y_N", [0.0]))
+
+
+def test_svg_figures(client):
+    r = client.post("/v1/stance/simulations?format=svg", json={"model": "hat"})
+    assert r.status_code == 200 and r.headers["content-type"].startswith("image/svg+xml")
+    import xml.etree.ElementTree as ET
+    root = ET.fromstring(r.text)
+    ns = "{http://www.w3.org/2000/svg}"
+    assert len(root.findall(f".//{ns}polyline")) == 9          # 4 + 4 GRF lines and the hip moment
+    assert len(root.findall(f".//{ns}polygon")) == 3           # three normative bands
+    assert "Schwartz 2008" in r.text and "(children)" in r.text
+    r = client.post("/v1/orthosis/torque-specifications?format=svg", json={})
+    assert r.status_code == 200 and "Joint torque the orthosis supplies" in r.text
+    r = client.post("/v1/grf/decompositions?format=svg",
+                    json={"model": "ip", "trajectory": {"time_s": [0, 0.1, 0.2, 0.3], "q_rad": [[0.3], [0.2], [0.1], [0]]}})
+    assert r.status_code == 200 and ET.fromstring(r.text).tag == f"{ns}svg"

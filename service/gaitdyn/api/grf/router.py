@@ -3,7 +3,10 @@
 from __future__ import annotations
 
 import numpy as np
-from fastapi import APIRouter, Request
+from typing import Literal
+
+from fastapi import APIRouter, Query, Request
+from fastapi.responses import Response
 
 from ...dynamics import load_model, load_urdf
 from ...grf import decompose_grf
@@ -53,13 +56,30 @@ def _batch(cases: list) -> dict:
     return run_batch(cases, decompose, GRFBatch)
 
 
+def grf_svg(out: GRFDecomposition, t: list[float]) -> str:
+    from ..plots import PALETTE, Panel, Series, figure
+    panels = []
+    for axis, name in (("x", "Fore-aft"), ("y", "Vertical")):
+        series = [Series(t, getattr(out.total, f"{axis}_N"), "total", PALETTE[0], width=2.2),
+                  Series(t, getattr(out.components.gravity, f"{axis}_N"), "gravity", PALETTE[1], "6 3"),
+                  Series(t, getattr(out.components.velocity, f"{axis}_N"), "velocity", PALETTE[2], "2 2")]
+        series += [Series(t, getattr(v, f"{axis}_N"), j, PALETTE[3 + k % 5], "8 2 2 2")
+                   for k, (j, v) in enumerate(out.components.actuators.items())]
+        panels.append(Panel(f"{name} GRF by cause", "time [s]", "force [N]", series))
+    return figure(panels, "GRF decomposition")
+
+
 @router.post("/decompositions", operation_id="grf-decompose", summary="Split a trajectory's GRF by cause",
              response_model=GRFDecomposition | GRFBatch.response,
-             responses={200: {"content": {"text/csv": {}}, "description": "JSON, or one tidy CSV with Accept: text/csv"}})
-def decompose_endpoint(body: GRFBatch.body, request: Request):
+             responses={200: {"content": {"text/csv": {}, "image/svg+xml": {}},
+                              "description": "JSON; one tidy CSV with Accept: text/csv; a figure with ?format=svg"}})
+def decompose_endpoint(body: GRFBatch.body, request: Request,
+                       format: Literal["json", "svg"] = Query("json", description="svg: a figure instead of JSON")):
     if isinstance(body, GRFBatch.request):
         return request.app.state.compute.run(_batch, body.cases)
     out = request.app.state.compute.run(decompose, body)
+    if format == "svg":
+        return Response(grf_svg(out, body.trajectory.time_s), media_type="image/svg+xml")
     if wants_csv(request):
         cols = {"time_s": body.trajectory.time_s, "total_x_N": out.total.x_N, "total_y_N": out.total.y_N,
                 "gravity_x_N": out.components.gravity.x_N, "gravity_y_N": out.components.gravity.y_N,

@@ -5,7 +5,10 @@ from __future__ import annotations
 from dataclasses import asdict, replace
 
 import numpy as np
-from fastapi import APIRouter, Request
+from typing import Literal
+
+from fastapi import APIRouter, Query, Request
+from fastapi.responses import Response
 
 from ... import __version__
 from ...orthosis import ClinicalKinematics, FarrellOptions, MotorData, specify_torque
@@ -104,14 +107,36 @@ def _batch(cases: list) -> dict:
     return run_batch(cases, specify, OrthosisBatch)
 
 
+def orthosis_svg(out: TorqueSpecification) -> str:
+    from ...stance.compare import normative_curves
+    from ..plots import PALETTE, Band, Panel, Series, figure
+    gc = out.gait_cycle_percent
+    pct, mean, sd = normative_curves("free")["hip_extensor_moment_Nm_per_kg"]
+    m = out.body_mass_kg
+    colors = {"right_hip": PALETTE[1], "left_hip": PALETTE[6], "right_knee": PALETTE[2], "left_knee": PALETTE[5]}
+    dashes = {"right_hip": "", "left_hip": "6 3", "right_knee": "", "left_knee": "6 3"}
+    torque = Panel("Joint torque the orthosis supplies (flexion +)", "gait cycle [%]", "torque [N·m]",
+                   [Series(gc, out.joints[j].torque_N_m, j.replace("_", " "), colors[j], dashes[j]) for j in colors],
+                   [Band(list(pct), [-(a + b) * m for a, b in zip(mean, sd)], [-(a - b) * m for a, b in zip(mean, sd)],
+                         "hip moment, Schwartz 2008 free ±1 SD (children)")])
+    power = Panel("Joint power (+: the motor delivers energy)", "gait cycle [%]", "power [W]",
+                  [Series(gc, out.joints[j].power_W, j.replace("_", " "), colors[j], dashes[j]) for j in colors])
+    return figure([torque, power], f"Servomotor duty, {out.method} method, {out.cadence_cycles_per_min:.1f} "
+                                   f"cycles/min, {m:.1f} kg")
+
+
 @router.post("/torque-specifications", operation_id="orthosis-specify-torque",
              summary="Servomotor torque specification for each hip and knee",
              response_model=TorqueSpecification | OrthosisBatch.response,
-             responses={200: {"content": {"text/csv": {}}, "description": "JSON, or one tidy CSV with Accept: text/csv"}})
-def specify_endpoint(body: OrthosisBatch.body, request: Request):
+             responses={200: {"content": {"text/csv": {}, "image/svg+xml": {}},
+                              "description": "JSON; one tidy CSV with Accept: text/csv; a figure with ?format=svg"}})
+def specify_endpoint(body: OrthosisBatch.body, request: Request,
+                     format: Literal["json", "svg"] = Query("json", description="svg: a figure instead of JSON")):
     if isinstance(body, OrthosisBatch.request):
         return request.app.state.compute.run(_batch, body.cases)
     out = request.app.state.compute.run(specify, body)
+    if format == "svg":
+        return Response(orthosis_svg(out), media_type="image/svg+xml")
     if wants_csv(request):
         cols = {"gait_cycle_percent": out.gait_cycle_percent}
         for j, v in out.joints.items():

@@ -5,7 +5,10 @@ from __future__ import annotations
 from dataclasses import asdict
 
 import numpy as np
-from fastapi import APIRouter, Request
+from typing import Literal
+
+from fastapi import APIRouter, Query, Request
+from fastapi.responses import Response
 
 from ... import __version__
 from ...stance import simulate_step
@@ -67,14 +70,50 @@ def _batch(cases: list) -> dict:
     return run_batch(cases, simulate, StanceBatch)
 
 
+def stance_svg(out: StanceSimulation, model: str) -> str:
+    from ...stance.compare import SPEED_GROUPS, normative_curves
+    from ..plots import PALETTE, Band, Panel, Series, figure
+    c = out.curves
+    gc = c.gait_cycle_percent
+    group = SPEED_GROUPS.get(out.inputs.gait.get("preset") or "", "free")
+    norm = normative_curves(group)
+    bw = 100.0 / (out.curves.grf_y_N[0] / out.curves.grf_y_bw[0]) if out.curves.grf_y_bw[0] else 0.0
+    mass = out.inputs.subject["mass_kg"] or 0.0
+    panels = []
+    for axis, qn, name in (("x", "grf_anterior_posterior_bodyweight", "Fore-aft GRF"),
+                           ("y", "grf_vertical_bodyweight", "Vertical GRF")):
+        pct, mean, sd = norm[qn]
+        sel = [i for i, v in enumerate(pct) if 5 <= v <= 55]
+        panels.append(Panel(f"{name} and its parts ({model.upper()})", "gait cycle [%]", "force [% body weight]", [
+            Series(gc, [v * bw for v in getattr(c, f"grf_{axis}_N")], "total", PALETTE[0], width=2.2),
+            Series(gc, [v * bw for v in getattr(c, f"grf_gravitational_{axis}_N")], "gravitational", PALETTE[1], "6 3"),
+            Series(gc, [v * bw for v in getattr(c, f"grf_centripetal_{axis}_N")], "centripetal", PALETTE[2], "2 2"),
+            Series(gc, [v * bw for v in getattr(c, f"grf_muscular_{axis}_N")], "muscular (hip)", PALETTE[3], "8 2 2 2"),
+        ], [Band([pct[i] for i in sel], [100 * (mean[i] - sd[i]) for i in sel], [100 * (mean[i] + sd[i]) for i in sel],
+                 f"Schwartz 2008 {group} ±1 SD (children)")]))
+    pct, mean, sd = norm["hip_extensor_moment_Nm_per_kg"]
+    sel = [i for i, v in enumerate(pct) if 5 <= v <= 55]
+    panels.append(Panel("Hip moment (flexion +)", "gait cycle [%]", "moment [N·m/kg]",
+                        [Series(gc, c.hip_moment_N_m_per_kg, "model M / body mass", PALETTE[0], width=2.2)],
+                        [Band([pct[i] for i in sel], [-(mean[i] + sd[i]) for i in sel], [-(mean[i] - sd[i]) for i in sel],
+                              f"Schwartz 2008 {group} ±1 SD (children)")]))
+    del mass
+    return figure(panels, f"Stance step, {out.summary.cadence_steps_per_min:.0f} steps/min, "
+                          f"{out.summary.step_length_m:.2f} m steps")
+
+
 @router.post("/simulations", operation_id="stance-simulate", summary="Simulate one stance step (IP or HAT)",
              response_model=StanceSimulation | StanceBatch.response,
-             responses={200: {"content": {"text/csv": {}}, "description": "the result (JSON or, with Accept: "
-                                                                          "text/csv, one tidy CSV of the curves)"}})
-def simulate_endpoint(body: StanceBatch.body, request: Request):
+             responses={200: {"content": {"text/csv": {}, "image/svg+xml": {}},
+                              "description": "the result (JSON; with Accept: text/csv one tidy CSV of the curves; "
+                                             "with ?format=svg a figure of the GRF parts and the hip moment)"}})
+def simulate_endpoint(body: StanceBatch.body, request: Request,
+                      format: Literal["json", "svg"] = Query("json", description="svg: a figure instead of JSON")):
     if isinstance(body, StanceBatch.request):
         return request.app.state.compute.run(_batch, body.cases)
     out = request.app.state.compute.run(simulate, body)
+    if format == "svg":
+        return Response(stance_svg(out, body.model), media_type="image/svg+xml")
     if wants_csv(request):
         return csv_response(out.curves.model_dump(), "stance_simulation.csv")
     return out
