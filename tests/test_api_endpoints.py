@@ -174,3 +174,25 @@ def test_svg_figures(client):
     r = client.post("/v1/grf/decompositions?format=svg",
                     json={"model": "ip", "trajectory": {"time_s": [0, 0.1, 0.2, 0.3], "q_rad": [[0.3], [0.2], [0.1], [0]]}})
     assert r.status_code == 200 and ET.fromstring(r.text).tag == f"{ns}svg"
+
+
+def test_access_log_has_ids_and_no_bodies(client):
+    import logging
+
+    records = []
+
+    class Grab(logging.Handler):
+        def emit(self, record):
+            records.append(record.getMessage())
+    h = Grab()
+    logging.getLogger("gaitdyn.access").addHandler(h)
+    try:
+        client.post("/v1/stance/simulations", json={"model": "ip", "samples": 3,
+                                                    "subject": {"added_masses": [{"segment": "leg", "mass_kg": 1.234567,
+                                                                                  "position_from_proximal_m": 0.1,
+                                                                                  "label": "SECRET-PATIENT-42"}]}})
+    finally:
+        logging.getLogger("gaitdyn.access").removeHandler(h)
+    line = json.loads(records[-1])
+    assert line["path"] == "/v1/stance/simulations" and line["status"] == 200 and len(line["request_id"]) == 32
+    assert not any("SECRET-PATIENT-42" in r or "1.234567" in r for r in records)

@@ -44,6 +44,18 @@ async def _lifespan(app: FastAPI):
         app.state.compute.close()
 
 
+def _access_log_to_stderr() -> None:
+    """JSON access lines (one per request: id, method, path, status, duration, body size) on stderr."""
+    import logging
+    log = logging.getLogger("gaitdyn.access")
+    if not log.handlers:
+        h = logging.StreamHandler()
+        h.setFormatter(logging.Formatter("%(message)s"))
+        log.addHandler(h)
+        log.setLevel(logging.INFO)
+        log.propagate = False
+
+
 def create_app(settings: Settings | None = None) -> FastAPI:
     app = FastAPI(
         title="gaitdyn",
@@ -55,6 +67,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     )
     settings = settings or get_settings()
     app.state.settings = settings
+    _access_log_to_stderr()
     install_problem_handlers(app)
     app.add_middleware(GaitdynMiddleware, max_body_bytes=settings.max_body_bytes, api_key=settings.api_key)
     if settings.cors_origins:

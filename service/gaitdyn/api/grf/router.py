@@ -8,6 +8,7 @@ from typing import Literal
 from fastapi import APIRouter, Query, Request
 from fastapi.responses import Response
 
+from ... import __version__
 from ...dynamics import load_model, load_urdf
 from ...grf import decompose_grf
 from ..batch import csv_response, run_batch, wants_csv
@@ -48,7 +49,7 @@ def _decompose(req: GRFDecompositionRequest) -> GRFDecomposition:
                                                                       actuators={k: _xy(v) for k, v in d.joints.items()}),
                             joint_names=list(gm.joint_names), tau_source=d.tau_source, derivatives=d.derivatives,
                             contact_model=d.contact_model, split_residual_N=d.split_residual_N,
-                            dynamic_vs_kinematic_N=d.dynamic_vs_kinematic_N)
+                            dynamic_vs_kinematic_N=d.dynamic_vs_kinematic_N, software_version=__version__)
 
 
 def _batch(cases: list) -> dict:

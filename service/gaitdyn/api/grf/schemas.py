@@ -60,3 +60,4 @@ class GRFDecomposition(ResponseModel):
     contact_model: str
     split_residual_N: float = Field(description="max |total − Σ components| [N]")
     dynamic_vs_kinematic_N: float = Field(description="max |GRF the torques produce − GRF the kinematics need| [N]")
+    software_version: str

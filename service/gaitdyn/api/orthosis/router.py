@@ -12,10 +12,10 @@ from fastapi.responses import Response
 
 from ... import __version__
 from ...orthosis import ClinicalKinematics, FarrellOptions, MotorData, specify_torque
-from ..batch import csv_response, finite_or_none, run_batch, wants_csv
+from ..batch import csv_response, run_batch, wants_csv
 from ..common import to_subject
 from ..limits import BatchOf
-from ...errors import GaitdynError
+from ...errors import GaitdynError, NumericalFailure
 from ..problems import Problem, relocate
 from .schemas import FootOut, JointOut, TorqueSpecification, TorqueSpecificationRequest
 
@@ -25,7 +25,10 @@ OrthosisBatch = BatchOf(TorqueSpecificationRequest, "TorqueSpecificationBatch")
 
 
 def _l(a) -> list:
-    return [finite_or_none(x) if not np.isfinite(x) else float(x) for x in np.asarray(a, float)]
+    arr = np.asarray(a, float)
+    if not np.all(np.isfinite(arr)):       # JSON has no NaN: a non-finite result is a numerical failure, said so
+        raise NumericalFailure("torque specification", "a non-finite value in the result")
+    return arr.tolist()
 
 
 _KIN = {"hip_flexion_deg", "knee_flexion_deg", "ankle_dorsiflexion_deg", "left_hip_flexion_deg",
@@ -99,7 +102,17 @@ def _specify(req: TorqueSpecificationRequest) -> TorqueSpecification:
         residual_moment_N_m=_l(r.residual_moment_N_m), body_mass_kg=r.body_mass_kg,
         total_positive_work_per_step_J=r.total_positive_work_per_step_J, closure_gaps_deg=r.closure_gaps_deg,
         filter_cutoff_hz=r.filter_cutoff_hz, feet_source=r.feet_source, kinematics_source=r.kinematics_source,
-        assumptions=r.assumptions, warnings=r.warnings, sensitivity=r.sensitivity, software_version=__version__)
+        assumptions=r.assumptions, warnings=r.warnings, sensitivity=r.sensitivity, software_version=__version__,
+        inputs=_resolved(req, r))
+
+
+def _resolved(req: TorqueSpecificationRequest, r) -> dict:
+    """The request with its defaults filled in, so that the result can be reproduced."""
+    d = req.model_dump(mode="json", exclude={"kinematics", "measured_grf"})
+    d["cadence_cycles_per_min"] = r.cadence_cycles_per_min
+    d["kinematics"] = "given" if req.kinematics is not None else r.kinematics_source
+    d["measured_grf"] = "given" if req.measured_grf is not None else None
+    return d
 
 
 def _batch(cases: list) -> dict:

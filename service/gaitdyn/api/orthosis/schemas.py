@@ -139,3 +139,4 @@ class TorqueSpecification(ResponseModel):
     warnings: list[str]
     sensitivity: dict | None = None
     software_version: str
+    inputs: dict = Field(description="the request with its defaults filled in")
