@@ -56,6 +56,44 @@ def _access_log_to_stderr() -> None:
         log.propagate = False
 
 
+_PROBLEM_CODES = {"400": "malformed body", "401": "missing or wrong X-API-Key (when keys are configured)",
+                  "413": "body too large", "415": "body is not JSON", "422": "invalid or infeasible input",
+                  "503": "computation unavailable (retry)", "504": "computation exceeded its time budget"}
+
+
+def _document_problems(app: FastAPI) -> None:
+    """Every error is RFC 9457 problem+json: say so in the OpenAPI document (FastAPI documents application/json
+    and its own HTTPValidationError by default)."""
+    base_openapi = app.openapi
+
+    def openapi():
+        if app.openapi_schema:
+            return app.openapi_schema
+        doc = base_openapi()
+        ref = {"schema": {"$ref": "#/components/schemas/Problem"}}
+        for path, ops in doc["paths"].items():
+            for op in ops.values():
+                resp = op.setdefault("responses", {})
+                codes = list(_PROBLEM_CODES) if path.startswith("/v1") and "requestBody" in op else \
+                    (["401", "422"] if path.startswith("/v1") else [])
+                for code in codes:
+                    resp.setdefault(code, {"description": _PROBLEM_CODES[code]})
+                for code, r in resp.items():
+                    if code.startswith(("4", "5")):
+                        r["content"] = {"application/problem+json": ref}
+                        r["description"] = _PROBLEM_CODES.get(code, r.get("description", "problem"))
+        schemas = doc.setdefault("components", {}).setdefault("schemas", {})
+        for unused in ("HTTPValidationError", "ValidationError"):
+            schemas.pop(unused, None)
+        if "Problem" not in schemas:
+            from .problems import Problem
+            schemas["Problem"] = Problem.model_json_schema(ref_template="#/components/schemas/{model}")
+        app.openapi_schema = doc
+        return doc
+
+    app.openapi = openapi
+
+
 def create_app(settings: Settings | None = None) -> FastAPI:
     app = FastAPI(
         title="gaitdyn",
@@ -69,6 +107,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.state.settings = settings
     _access_log_to_stderr()
     install_problem_handlers(app)
+    _document_problems(app)
     app.add_middleware(GaitdynMiddleware, max_body_bytes=settings.max_body_bytes, api_key=settings.api_key)
     if settings.cors_origins:
         app.add_middleware(CORSMiddleware, allow_origins=settings.cors_origins, allow_methods=["GET", "POST"],

@@ -110,6 +110,7 @@ def compare_to_normative(result: StepResult, speed_group: str | None = None) -> 
     for name, (qname, y) in model_curves.items():
         pct, mean, sd = curves[qname]
         z = (y - np.interp(gc, pct, mean)) / np.interp(gc, pct, sd)
-        rows[name] = {w: _rms(z[(sp >= lo) & (sp <= hi)]) for w, (lo, hi) in QUARTERS.items()}
+        rows[name] = {w: (_rms(z[sel]) if np.any(sel) else None)          # None: no sample in that window
+                      for w, (lo, hi) in QUARTERS.items() for sel in [(sp >= lo) & (sp <= hi)]}
     return NormativeComparison(result.model, speed_group, "typically developing children (Schwartz et al. 2008)",
                                rows)

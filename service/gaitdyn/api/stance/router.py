@@ -30,8 +30,7 @@ def _l(a) -> list:
 
 def simulate(req: StanceSimulationRequest) -> StanceSimulation:
     subject = to_subject(req.subject)
-    gait = ({"preset": req.gait.preset} if req.gait.preset else
-            {"cadence_steps_per_min": req.gait.cadence_steps_per_min, "step_length_m": req.gait.step_length_m})
+    gait = req.gait.model_dump()
     r = simulate_step(req.model, subject, gait, integrator=req.integrator.method, dt_s=req.integrator.dt_s,
                       samples=req.samples)
     bw = r.body_weight_N

@@ -12,22 +12,21 @@ from ..common import Finite, RequestModel, ResponseModel, SubjectIn
 MAX_STANCE_SAMPLES = 2001
 
 
-class GaitIn(RequestModel):
-    """A walking preset (slow/natural/fast: assumed values for the 1.80 m subject, Froude-scaled to the subject's
-    height) or an explicit cadence and step length."""
+class GaitPresetIn(RequestModel):
+    """A walking preset: slow/natural/fast are assumed values for the 1.80 m reference subject (see
+    GET /v1/presets), Froude-scaled to the subject's height."""
 
-    preset: Literal["slow", "natural", "fast"] | None = None
-    cadence_steps_per_min: Finite(ge=CADENCE_RANGE[0], le=CADENCE_RANGE[1], description="[steps/min]") | None = None
-    step_length_m: Finite(ge=STEP_LENGTH_RANGE[0], le=STEP_LENGTH_RANGE[1], description="[m]") | None = None
+    preset: Literal["slow", "natural", "fast"]
 
-    @model_validator(mode="after")
-    def _one_way(self):
-        explicit = self.cadence_steps_per_min is not None or self.step_length_m is not None
-        if self.preset is not None and explicit:
-            raise ValueError("give either preset or cadence_steps_per_min + step_length_m, not both")
-        if self.preset is None and (self.cadence_steps_per_min is None or self.step_length_m is None):
-            raise ValueError("give a preset, or both cadence_steps_per_min and step_length_m")
-        return self
+
+class GaitExplicitIn(RequestModel):
+    """An explicit cadence and step length."""
+
+    cadence_steps_per_min: Finite(ge=CADENCE_RANGE[0], le=CADENCE_RANGE[1], description="[steps/min]")
+    step_length_m: Finite(ge=STEP_LENGTH_RANGE[0], le=STEP_LENGTH_RANGE[1], description="[m]")
+
+
+GaitIn = GaitPresetIn | GaitExplicitIn
 
 
 class IntegratorIn(RequestModel):
@@ -44,7 +43,7 @@ class IntegratorIn(RequestModel):
 class StanceSimulationRequest(RequestModel):
     model: Literal["ip", "hat"] = Field("hat", description="ip: leg + point mass at the hip; hat: leg + HAT")
     subject: SubjectIn = Field(default_factory=SubjectIn)
-    gait: GaitIn = Field(default_factory=lambda: GaitIn(preset="natural"))
+    gait: GaitIn = Field(default_factory=lambda: GaitPresetIn(preset="natural"))
     integrator: IntegratorIn = Field(default_factory=IntegratorIn)
     samples: int = Field(101, ge=2, le=MAX_STANCE_SAMPLES, strict=True,
                          description="points resampled uniformly in time over the step, both ends included")
