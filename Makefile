@@ -20,7 +20,7 @@ install: $(BIN)/python
 
 install-dev: $(BIN)/python
 	$(BIN)/pip install --quiet --require-hashes -r requirements-dev.lock
-	$(BIN)/pip install --quiet --no-deps -e .
+	$(BIN)/pip install --quiet --no-deps -e . -e client
 
 serve: install
 	$(BIN)/gaitdyn serve --host $(HOST) --port $(PORT)

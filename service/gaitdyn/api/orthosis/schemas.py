@@ -53,7 +53,7 @@ class MeasuredGRFIn(RequestModel):
 
 class MotorIn(RequestModel):
     gear_ratio: Finite(ge=1.0, le=1000.0, description="joint torque = ratio × motor torque")
-    efficiency: Finite(gt=0.0, le=1.0) = 0.9
+    efficiency: Finite(ge=0.05, le=1.0, description="gearbox efficiency (0.05 to 1)") = 0.9
     rated_torque_N_m: Finite(gt=0.0, le=1e3, description="continuous, motor side [N·m]") | None = None
     peak_torque_N_m: Finite(gt=0.0, le=1e3, description="motor side [N·m]") | None = None
     max_speed_rad_per_s: Finite(gt=0.0, le=1e5, description="motor side [rad/s]") | None = None

@@ -1,0 +1,25 @@
+"""gaitdyn-client: a small, typed client for the gaitdyn service (httpx + pydantic only).
+
+Imports neither the gaitdyn service package nor Pinocchio nor FastAPI.
+"""
+
+from ._client import NOT_GIVEN, AsyncClient, Client
+from ._constants import DEFAULT_BASE_URL, DEFAULT_MAX_RETRIES, DEFAULT_TIMEOUT
+from ._exceptions import (APIConnectionError, APIStatusError, APITimeoutError, AuthenticationError, BadRequestError,
+                          GaitdynClientError, GatewayTimeoutError, NotFoundError, PayloadTooLargeError,
+                          RateLimitError, ServerError, ServiceUnavailableError, UnprocessableEntityError,
+                          UnsupportedMediaTypeError)
+from .params import AddedMass, Gait, Integrator, Kinematics, Motor, SegmentOverride, Subject
+from .types import (GRFDecomposition, ModelDetail, ModelSummary, Problem, StanceSimulation, TorqueSpecification)
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "Client", "AsyncClient", "NOT_GIVEN", "DEFAULT_BASE_URL", "DEFAULT_MAX_RETRIES", "DEFAULT_TIMEOUT",
+    "GaitdynClientError", "APIConnectionError", "APITimeoutError", "APIStatusError", "BadRequestError",
+    "AuthenticationError", "NotFoundError", "PayloadTooLargeError", "UnsupportedMediaTypeError",
+    "UnprocessableEntityError", "RateLimitError", "ServerError", "ServiceUnavailableError", "GatewayTimeoutError",
+    "Subject", "SegmentOverride", "AddedMass", "Gait", "Integrator", "Kinematics", "Motor",
+    "StanceSimulation", "GRFDecomposition", "TorqueSpecification", "ModelSummary", "ModelDetail", "Problem",
+    "__version__",
+]

@@ -1,0 +1,84 @@
+"""Input types. Every method also accepts plain dicts for these; unknown keys are refused by the server."""
+
+from __future__ import annotations
+
+from typing import Any, Literal
+
+from pydantic import BaseModel, ConfigDict
+
+__all__ = ["Subject", "SegmentOverride", "AddedMass", "Gait", "Integrator", "Kinematics", "Motor", "as_payload"]
+
+
+class _In(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+
+class SegmentOverride(_In):
+    mass_kg: float | None = None
+    length_m: float | None = None
+    com_from_proximal_m: float | None = None
+    inertia_com_kg_m2: float | None = None
+
+
+class AddedMass(_In):
+    segment: str
+    mass_kg: float
+    position_from_proximal_m: float
+    label: str = ""
+
+
+class Subject(_In):
+    """preset 'winter' (height_m, mass_kg) or 'farrell'; per-segment overrides; added point masses."""
+
+    preset: Literal["winter", "farrell"] = "winter"
+    height_m: float | None = None
+    mass_kg: float | None = None
+    segments: dict[str, SegmentOverride] | None = None
+    added_masses: list[AddedMass] | None = None
+
+
+class Gait(_In):
+    """A preset ('slow', 'natural', 'fast') or cadence_steps_per_min + step_length_m."""
+
+    preset: Literal["slow", "natural", "fast"] | None = None
+    cadence_steps_per_min: float | None = None
+    step_length_m: float | None = None
+
+
+class Integrator(_In):
+    method: Literal["taylor2", "rk4", "dop853"] = "dop853"
+    dt_s: float | None = None
+
+
+class Kinematics(_In):
+    """Angle histories over one gait cycle [deg], 0–100 % inclusive (or with time_s)."""
+
+    hip_flexion_deg: list[float]
+    knee_flexion_deg: list[float]
+    ankle_dorsiflexion_deg: list[float] | None = None
+    left_hip_flexion_deg: list[float] | None = None
+    left_knee_flexion_deg: list[float] | None = None
+    left_ankle_dorsiflexion_deg: list[float] | None = None
+    trunk_tilt_deg: list[float] | None = None
+    time_s: list[float] | None = None
+
+
+class Motor(_In):
+    gear_ratio: float
+    efficiency: float = 0.9
+    rated_torque_N_m: float | None = None
+    peak_torque_N_m: float | None = None
+    max_speed_rad_per_s: float | None = None
+
+
+def as_payload(value: Any) -> Any:
+    """A model, dict or list as JSON-ready data, with unset optional fields left out."""
+    if isinstance(value, BaseModel):
+        return value.model_dump(exclude_none=True)
+    if isinstance(value, dict):
+        return {k: as_payload(v) for k, v in value.items() if v is not None}
+    if isinstance(value, (list, tuple)):
+        return [as_payload(v) for v in value]
+    if hasattr(value, "tolist"):                       # numpy arrays
+        return value.tolist()
+    return value

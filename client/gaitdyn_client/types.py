@@ -1,0 +1,233 @@
+"""The client's own result types (the OpenAPI document is the contract; ``extra="allow"`` keeps older clients
+working with newer servers). Curves offer ``to_numpy()`` and ``to_pandas()`` (optional extras)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from pydantic import BaseModel, ConfigDict
+
+__all__ = ["Result", "StanceSummary", "StanceCurves", "StanceChecks", "StanceSimulation", "XY", "GRFComponents",
+           "GRFDecomposition", "JointSpecification", "FootForces", "TorqueSpecification", "ModelSummary",
+           "ModelDetail", "Problem"]
+
+
+class Result(BaseModel):
+    model_config = ConfigDict(extra="allow")
+
+
+class _Columns(Result):
+    """Equal-length arrays, one per quantity (units in the names)."""
+
+    def columns(self) -> dict[str, list[float]]:
+        return {k: v for k, v in self.model_dump().items() if isinstance(v, list)}
+
+    def to_numpy(self) -> dict[str, Any]:
+        import numpy as np
+        return {k: np.asarray(v, dtype=float) for k, v in self.columns().items()}
+
+    def to_pandas(self):
+        import pandas as pd
+        return pd.DataFrame(self.columns())
+
+
+class StanceSummary(Result):
+    initial_angle_rad: float
+    initial_angular_velocity_rad_per_s: float
+    final_angular_velocity_rad_per_s: float
+    step_time_s: float
+    step_length_m: float
+    cadence_steps_per_min: float
+    walking_speed_m_per_s: float
+    mean_vertical_grf_bw: float
+    peak_vertical_grf_bw: float
+    min_vertical_grf_bw: float
+    peak_hip_moment_N_m: float
+    aba_calls: int
+    integrations: int
+
+
+class StanceCurves(_Columns):
+    time_s: list[float]
+    step_percent: list[float]
+    gait_cycle_percent: list[float]
+    theta_rad: list[float]
+    theta_dot_rad_per_s: list[float]
+    theta_ddot_rad_per_s2: list[float]
+    hip_position_x_m: list[float]
+    hip_position_y_m: list[float]
+    hip_velocity_x_m_per_s: list[float]
+    hip_velocity_y_m_per_s: list[float]
+    com_position_x_m: list[float]
+    com_position_y_m: list[float]
+    com_velocity_x_m_per_s: list[float]
+    com_velocity_y_m_per_s: list[float]
+    grf_x_N: list[float]
+    grf_y_N: list[float]
+    grf_x_bw: list[float]
+    grf_y_bw: list[float]
+    grf_gravitational_x_N: list[float]
+    grf_gravitational_y_N: list[float]
+    grf_centripetal_x_N: list[float]
+    grf_centripetal_y_N: list[float]
+    grf_muscular_x_N: list[float]
+    grf_muscular_y_N: list[float]
+    hip_moment_N_m: list[float]
+    hip_moment_N_m_per_kg: list[float]
+
+
+class StanceChecks(Result):
+    rnea_pivot_torque_N_m: float
+    rnea_hip_moment_residual_N_m: float
+    grf_split_residual_N: float
+    grf_newton_vs_rnea_N: float
+    energy_drift_relative: float | None = None
+    arc_end_error_rad: float
+    step_time_error_s: float
+
+
+class StanceSimulation(Result):
+    success: bool
+    message: str
+    summary: StanceSummary
+    curves: StanceCurves
+    checks: StanceChecks
+    normative_comparison: dict | None = None
+    inputs: dict
+
+    def to_numpy(self):
+        return self.curves.to_numpy()
+
+    def to_pandas(self):
+        return self.curves.to_pandas()
+
+
+class XY(_Columns):
+    x_N: list[float]
+    y_N: list[float]
+
+
+class GRFComponents(Result):
+    gravity: XY
+    velocity: XY
+    actuators: dict[str, XY]
+
+
+class GRFDecomposition(Result):
+    total: XY
+    components: GRFComponents
+    joint_names: list[str]
+    tau_source: str
+    derivatives: str
+    contact_model: str
+    split_residual_N: float
+    dynamic_vs_kinematic_N: float
+    software_version: str
+
+    def to_pandas(self):
+        import pandas as pd
+        cols = {"total_x_N": self.total.x_N, "total_y_N": self.total.y_N,
+                "gravity_x_N": self.components.gravity.x_N, "gravity_y_N": self.components.gravity.y_N,
+                "velocity_x_N": self.components.velocity.x_N, "velocity_y_N": self.components.velocity.y_N}
+        for j, v in self.components.actuators.items():
+            cols[f"{j}_x_N"], cols[f"{j}_y_N"] = v.x_N, v.y_N
+        return pd.DataFrame(cols)
+
+
+class JointSpecification(Result):
+    torque_N_m: list[float]
+    angular_velocity_rad_per_s: list[float]
+    power_W: list[float]
+    angle_rad: list[float]
+    peak_torque_N_m: float
+    rms_torque_N_m: float
+    peak_torque_N_m_per_kg: float
+    rms_torque_N_m_per_kg: float
+    peak_speed_rad_per_s: float
+    peak_power_W: float
+    positive_work_J: float
+    negative_work_J: float
+    energy_per_step_J: float
+    motor: dict | None = None
+    spring: dict | None = None
+
+
+class FootForces(Result):
+    grf_x_N: list[float]
+    grf_y_N: list[float]
+    cop_x_m: list[float]
+    weight_fraction: list[float]
+
+
+class TorqueSpecification(Result):
+    method: str
+    double_support: str | None = None
+    cadence_cycles_per_min: float
+    cycle_time_s: float
+    gait_cycle_percent: list[float]
+    joints: dict[str, JointSpecification]
+    feet: dict[str, FootForces]
+    residual_force_x_N: list[float]
+    residual_force_y_N: list[float]
+    residual_moment_N_m: list[float]
+    body_mass_kg: float
+    total_positive_work_per_step_J: float
+    closure_gaps_deg: dict[str, float]
+    filter_cutoff_hz: float | None = None
+    feet_source: str
+    kinematics_source: str
+    assumptions: list[str]
+    warnings: list[str]
+    sensitivity: dict | None = None
+    software_version: str
+    inputs: dict
+
+    def to_pandas(self):
+        """One row per sample: each joint's torque, speed and power, each foot's forces."""
+        import pandas as pd
+        cols: dict[str, list] = {"gait_cycle_percent": self.gait_cycle_percent}
+        for j, v in self.joints.items():
+            cols[f"{j}_torque_N_m"], cols[f"{j}_angular_velocity_rad_per_s"], cols[f"{j}_power_W"] = (
+                v.torque_N_m, v.angular_velocity_rad_per_s, v.power_W)
+        for side, f in self.feet.items():
+            for k in ("grf_x_N", "grf_y_N", "cop_x_m", "weight_fraction"):
+                cols[f"{side}_{k}"] = getattr(f, k)
+        return pd.DataFrame(cols)
+
+    def peaks(self) -> dict[str, dict[str, float]]:
+        """The specification table: per joint peak/RMS torque, peak speed and power, works."""
+        keys = ("peak_torque_N_m", "rms_torque_N_m", "peak_speed_rad_per_s", "peak_power_W", "positive_work_J",
+                "negative_work_J", "energy_per_step_J")
+        return {j: {k: getattr(v, k) for k in keys} for j, v in self.joints.items()}
+
+
+class ModelSummary(Result):
+    name: str
+    description: str
+    segments: list[str]
+    joints: list[str]
+
+
+class ModelDetail(ModelSummary):
+    preset: str
+    height_m: float | None = None
+    mass_kg: float | None = None
+    total_mass_kg: float
+    gravity_m_s2: float
+    nq: int
+    nv: int
+    floating_base: bool
+    segment_parameters: list[dict]
+    point_masses: list[dict]
+    clinical_angles: list[dict]
+    urdf: str
+
+
+class Problem(Result):
+    type: str = "about:blank"
+    title: str = ""
+    status: int = 0
+    detail: str = ""
+    field: str | None = None
+    reason: str | None = None
+    allowed: str | None = None
