@@ -129,3 +129,12 @@ def test_runaway_computation_gets_504_and_the_server_stays_healthy():
         assert elapsed < 0.3 + 0.5
         assert c.post(STANCE, json={"model": "ip", "samples": 3}).status_code == 200
         assert c.get("/readyz").status_code == 200
+
+
+def test_operator_limits_are_settings():
+    with TestClient(create_app(Settings(max_cases_per_batch=2, max_samples_per_case=51, isolate_compute=False))) as c:
+        r = c.post(STANCE, json={"cases": [{"model": "ip"}] * 3})
+        assert r.status_code == 422 and r.json()["field"] == "cases" and "GAITDYN_MAX_CASES_PER_BATCH" in r.json()["reason"]
+        r = c.post(STANCE, json={"samples": 101})
+        assert r.status_code == 422 and r.json()["field"] == "samples"
+        assert c.post(STANCE, json={"samples": 51}).status_code == 200

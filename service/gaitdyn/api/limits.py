@@ -9,7 +9,7 @@ from pydantic import Discriminator, Field, Tag, TypeAdapter, ValidationError, cr
 
 from .common import RequestModel, ResponseModel
 
-__all__ = ["BatchOf", "MAX_CASES"]
+__all__ = ["BatchOf", "MAX_CASES", "enforce_limits"]
 
 #: Cases per batch; with the per-case sample limits this bounds the CPU time of any schema-valid request.
 MAX_CASES = 50
@@ -46,3 +46,18 @@ def BatchOf(item: type, name: str) -> _Batch:
 
 
 __all__ += ["ValidationError"]
+
+
+def enforce_limits(settings, body, samples_of) -> None:
+    """The operator's limits (settings), which may be tighter than the schema's: a 422 naming the setting."""
+    from ..errors import InvalidInput
+    cases = getattr(body, "cases", None)
+    if cases is not None and len(cases) > settings.max_cases_per_batch:
+        raise InvalidInput("cases", f"at most {settings.max_cases_per_batch} cases per batch on this server "
+                                    "(setting GAITDYN_MAX_CASES_PER_BATCH)")
+    items = [body] if cases is None else []
+    for item in items:
+        n = samples_of(item)
+        if n is not None and n > settings.max_samples_per_case:
+            raise InvalidInput("samples", f"at most {settings.max_samples_per_case} samples per case on this server "
+                                          "(setting GAITDYN_MAX_SAMPLES_PER_CASE)")

@@ -13,7 +13,7 @@ from ...dynamics import load_model, load_urdf
 from ...grf import decompose_grf
 from ..batch import csv_response, run_batch, wants_csv
 from ..common import XY, to_subject
-from ..limits import BatchOf
+from ..limits import BatchOf, enforce_limits
 from ...errors import GaitdynError
 from ..problems import Problem, relocate
 from .schemas import Components, GRFDecomposition, GRFDecompositionRequest
@@ -76,6 +76,7 @@ def grf_svg(out: GRFDecomposition, t: list[float]) -> str:
                               "description": "JSON; one tidy CSV with Accept: text/csv; a figure with ?format=svg"}})
 def decompose_endpoint(body: GRFBatch.body, request: Request,
                        format: Literal["json", "svg"] = Query("json", description="svg: a figure instead of JSON")):
+    enforce_limits(request.app.state.settings, body, lambda b: len(b.trajectory.time_s))
     if isinstance(body, GRFBatch.request):
         return request.app.state.compute.run(_batch, body.cases)
     out = request.app.state.compute.run(decompose, body)

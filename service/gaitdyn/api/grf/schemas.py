@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import Annotated, Literal
 
-from pydantic import Field, model_validator
+from pydantic import ConfigDict, Field, model_validator
 
 from ..common import XY, Finite, RequestModel, ResponseModel, SubjectIn
 
@@ -39,6 +39,8 @@ class TrajectoryIn(RequestModel):
 
 
 class GRFDecompositionRequest(RequestModel):
+    model_config = ConfigDict(extra="forbid", json_schema_extra={"examples": [
+        {"model": "ip", "trajectory": {"time_s": [0, 0.1, 0.2, 0.3], "q_rad": [[0.3], [0.2], [0.1], [0.0]]}}]})
     model: Literal["ip", "hat", "biped7"] | UrdfModelIn = Field("hat", description="a built-in model rooted at its "
                                                                                    "stance contact, or a caller's URDF")
     subject: SubjectIn = Field(default_factory=SubjectIn, description="for built-in models")

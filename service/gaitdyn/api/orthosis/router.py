@@ -14,7 +14,7 @@ from ... import __version__
 from ...orthosis import ClinicalKinematics, FarrellOptions, MotorData, specify_torque
 from ..batch import csv_response, run_batch, wants_csv
 from ..common import to_subject
-from ..limits import BatchOf
+from ..limits import BatchOf, enforce_limits
 from ...errors import GaitdynError, NumericalFailure
 from ..problems import Problem, relocate
 from .schemas import FootOut, JointOut, TorqueSpecification, TorqueSpecificationRequest
@@ -145,6 +145,7 @@ def orthosis_svg(out: TorqueSpecification) -> str:
                               "description": "JSON; one tidy CSV with Accept: text/csv; a figure with ?format=svg"}})
 def specify_endpoint(body: OrthosisBatch.body, request: Request,
                      format: Literal["json", "svg"] = Query("json", description="svg: a figure instead of JSON")):
+    enforce_limits(request.app.state.settings, body, lambda b: b.samples)
     if isinstance(body, OrthosisBatch.request):
         return request.app.state.compute.run(_batch, body.cases)
     out = request.app.state.compute.run(specify, body)

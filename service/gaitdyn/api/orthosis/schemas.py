@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import Annotated, Literal
 
-from pydantic import Field, model_validator
+from pydantic import ConfigDict, Field, model_validator
 
 from ..common import Finite, RequestModel, ResponseModel, SubjectIn
 
@@ -70,6 +70,10 @@ class FarrellOptionsIn(RequestModel):
 
 
 class TorqueSpecificationRequest(RequestModel):
+    model_config = ConfigDict(extra="forbid", json_schema_extra={"examples": [
+        {"subject": {"height_m": 1.75, "mass_kg": 70}, "motor": {"gear_ratio": 100, "efficiency": 0.85}},
+        {"subject": {"preset": "farrell"}, "method": "farrell", "cadence_cycles_per_min": 50,
+         "farrell": {"restoring_force": "split", "fraceq": "exact"}}]})
     subject: SubjectIn | None = Field(None, description="default: reference subject (farrell preset for "
                                                         "method=farrell)")
     kinematics: KinematicsIn | None = Field(None, description="default: Winter's Appendix A stride")

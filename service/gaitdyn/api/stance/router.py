@@ -17,7 +17,7 @@ from ..batch import csv_response, run_batch, wants_csv
 from ..common import to_subject
 from ..problems import Problem
 from .schemas import ResolvedInputs, StanceChecks, StanceCurves, StanceSimulation, StanceSimulationRequest, StanceSummary
-from ..limits import BatchOf
+from ..limits import BatchOf, enforce_limits
 
 router = APIRouter(prefix="/v1/stance", tags=["stance"], responses={422: {"model": Problem}, 413: {"model": Problem}})
 
@@ -108,6 +108,7 @@ def stance_svg(out: StanceSimulation, model: str) -> str:
                                              "with ?format=svg a figure of the GRF parts and the hip moment)"}})
 def simulate_endpoint(body: StanceBatch.body, request: Request,
                       format: Literal["json", "svg"] = Query("json", description="svg: a figure instead of JSON")):
+    enforce_limits(request.app.state.settings, body, lambda b: b.samples)
     if isinstance(body, StanceBatch.request):
         return request.app.state.compute.run(_batch, body.cases)
     out = request.app.state.compute.run(simulate, body)

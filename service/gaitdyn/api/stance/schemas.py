@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import Literal
 
-from pydantic import Field, model_validator
+from pydantic import ConfigDict, Field, model_validator
 
 from ...stance.presets import CADENCE_RANGE, STEP_LENGTH_RANGE
 from ..common import Finite, RequestModel, ResponseModel, SubjectIn
@@ -41,6 +41,10 @@ class IntegratorIn(RequestModel):
 
 
 class StanceSimulationRequest(RequestModel):
+    model_config = ConfigDict(extra="forbid", json_schema_extra={"examples": [
+        {"model": "hat", "subject": {"height_m": 1.8, "mass_kg": 80}, "gait": {"preset": "natural"}},
+        {"model": "ip", "gait": {"cadence_steps_per_min": 100, "step_length_m": 0.7},
+         "integrator": {"method": "taylor2", "dt_s": 0.001}, "samples": 51}]})
     model: Literal["ip", "hat"] = Field("hat", description="ip: leg + point mass at the hip; hat: leg + HAT")
     subject: SubjectIn = Field(default_factory=SubjectIn)
     gait: GaitIn = Field(default_factory=lambda: GaitPresetIn(preset="natural"))
