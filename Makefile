@@ -35,6 +35,8 @@ lock: $(BIN)/python
 		--generate-hashes --no-header -q -o requirements.lock
 	$(BIN)/uv pip compile pyproject.toml --extra test --python-version 3.11 --python-platform x86_64-manylinux_2_28 \
 		--generate-hashes --no-header -q -o requirements-dev.lock
+	$(BIN)/uv pip compile requirements-build.in --python-version 3.11 --python-platform x86_64-manylinux_2_28 \
+		--generate-hashes --no-header -q -o requirements-build.lock
 
 clean:
 	rm -rf $(VENV) .pytest_cache

@@ -20,7 +20,8 @@ def main(argv: list[str] | None = None) -> int:
         from .api.settings import get_settings
         s = get_settings()
         uvicorn.run("gaitdyn.api:app", host=args.host or s.host, port=args.port or s.port,
-                    workers=args.workers or s.workers, log_level=s.log_level)
+                    workers=args.workers or s.workers, log_level=s.log_level,
+                    timeout_graceful_shutdown=s.graceful_shutdown_s)
     return 0
 
 

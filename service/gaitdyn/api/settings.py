@@ -17,6 +17,8 @@ class Settings(BaseSettings):
     port: int = Field(8000, ge=1, le=65535, description="port `gaitdyn serve` listens on")
     workers: int = Field(1, ge=1, le=64, description="uvicorn worker processes")
     log_level: str = Field("info", description="uvicorn log level")
+    graceful_shutdown_s: float = Field(20.0, ge=0.0, le=300.0, description="after SIGTERM, in-flight requests get "
+                                                                           "this long to finish")
     max_body_bytes: int = Field(2_000_000, ge=1_000, le=100_000_000, description="request bodies above this get 413")
     api_key: str | None = Field(None, description="when set, every /v1 request needs the header X-API-Key with this "
                                                   "value (compared in constant time); unset: no authentication")
