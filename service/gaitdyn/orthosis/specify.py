@@ -103,6 +103,8 @@ def specify_torque(subject: Subject | None = None, kinematics: ClinicalKinematic
         raise InvalidInput("friction_coefficient", "must be between 0 and 2")
     default_input = kinematics is None
     kin = winter_stride() if default_input else kinematics
+    if default_input and cadence_cycles_per_min is not None:
+        kin = replace(kin, time_s=None)          # Winter's samples are uniform: a given cadence rescales the stride
     period = _period(kin, cadence_cycles_per_min, default_input)
     cadence = 60.0 / period
     subject, gm = _subject_and_model(subject, method == "farrell")

@@ -1,0 +1,89 @@
+"""Cohort-scale sweeps on an existing distributed engine (Dask distributed).
+
+Typical use: the orthosis specification for many virtual patients drawn from anthropometric distributions ×
+cadences, or Monte Carlo sensitivity of a specification. Tasks are *chunks* of cases (Dask's per-task overhead is
+1–2 ms, a case ~5 ms), each computed in a worker process with its own Pinocchio models; results come back as
+table rows in case order, with a progress bar. Dask was chosen over Ray because it is pure Python on PyPI (no
+native object store), starts a local cluster in a second, and its ``LocalCluster`` / ``Client`` API is the same
+on a laptop and on a scheduler deployed in a clinic's or manufacturer's infrastructure.
+
+    from distributed import Client, LocalCluster
+    from gaitdyn.sweep import cohort, run
+    cases = cohort(10_000, seed=1)
+    with LocalCluster(n_workers=2, threads_per_worker=1) as cluster, Client(cluster) as dask:
+        rows = run(cases, dask=dask)                 # list of dicts, one per case, in order
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+__all__ = ["cohort", "specify_chunk", "run", "JOINT_COLUMNS"]
+
+JOINT_COLUMNS = ("peak_torque_N_m", "rms_torque_N_m", "peak_speed_rad_per_s", "peak_power_W", "positive_work_J",
+                 "negative_work_J")
+_JOINTS = ("right_hip", "right_knee", "left_hip", "left_knee")
+
+
+def cohort(n: int, *, seed: int, height_m: tuple[float, float] = (1.70, 0.09), bmi: tuple[float, float] = (24.0, 3.0),
+           cadence_cycles_per_min: tuple[float, float] = (52.0, 4.0)) -> list[dict]:
+    """``n`` virtual patients: height ~ N(mean, sd) [m] clipped to 1.45–2.05 m, BMI ~ N(mean, sd) clipped to
+    17–40 kg/m², cadence ~ N(mean, sd) [cycles/min] clipped to 40–65. Deterministic for a given ``seed``."""
+    rng = np.random.default_rng(seed)
+    h = np.clip(rng.normal(*height_m, n), 1.45, 2.05)
+    b = np.clip(rng.normal(*bmi, n), 17.0, 40.0)
+    c = np.clip(rng.normal(*cadence_cycles_per_min, n), 40.0, 65.0)
+    return [{"case": i, "height_m": float(h[i]), "mass_kg": float(np.clip(b[i] * h[i] ** 2, 30.0, 200.0)),
+             "cadence_cycles_per_min": float(c[i])} for i in range(n)]
+
+
+def specify_chunk(cases: Sequence[dict], options: dict | None = None) -> list[dict]:
+    """The orthosis specification of each case (Winter's stride at the case's cadence unless ``options`` says
+    otherwise), as flat rows: the case's inputs and, per hip and knee, the peaks, RMS and works."""
+    from .body import Subject
+    from .errors import GaitdynError
+    from .orthosis import specify_torque
+    options = dict(options or {})
+    options.setdefault("springs", False)
+    rows = []
+    for case in cases:
+        row: dict[str, Any] = dict(case)
+        try:
+            r = specify_torque(Subject(height_m=case["height_m"], mass_kg=case["mass_kg"]),
+                               cadence_cycles_per_min=case.get("cadence_cycles_per_min"), **options)
+            for j in _JOINTS:
+                s = r.joints[j].spec
+                for k in JOINT_COLUMNS:
+                    row[f"{j}_{k}"] = getattr(s, k)
+            row["total_positive_work_per_step_J"] = r.total_positive_work_per_step_J
+            row["error"] = None
+        except GaitdynError as exc:
+            row["error"] = str(exc)
+        rows.append(row)
+    return rows
+
+
+def run(cases: Sequence[dict], *, dask=None, chunk_size: int = 50, options: dict | None = None,
+        progress: bool = False) -> list[dict]:
+    """Compute every case, serially (``dask=None``) or on a Dask ``distributed.Client``; rows in case order.
+    With the kinematics given per case in ``options``, nothing else changes: the chunks are the tasks."""
+    chunks = [list(cases[i:i + chunk_size]) for i in range(0, len(cases), chunk_size)]
+    if dask is None:
+        out: list[dict] = []
+        for ch in chunks:
+            out += specify_chunk(ch, options)
+        return out
+    futures = dask.map(specify_chunk, chunks, options=options, pure=False)
+    if progress:
+        from distributed import progress as _progress
+        _progress(futures)
+    results = dask.gather(futures)
+    return [row for rows in results for row in rows]
+
+
+def throughput(n_cases: int, seconds: float) -> float:
+    return n_cases / seconds if seconds > 0 else math.inf
