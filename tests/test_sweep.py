@@ -33,3 +33,21 @@ def test_local_cluster_equals_serial():
     assert [r["case"] for r in parallel] == list(range(40)) and all(r["error"] is None for r in parallel)
     assert serial[0]["right_hip_peak_torque_N_m"] > 0
     print(f"sweep: serial {40 / t_serial:.0f} cases/s, 2-worker local cluster {40 / t_par:.0f} cases/s")
+
+
+def test_client_side_cohort_helper_matches_the_service_sweep():
+    from fastapi.testclient import TestClient
+
+    import gaitdyn_client as gc
+    from gaitdyn.api import create_app
+    from gaitdyn.api.settings import Settings
+    from gaitdyn_client.sweep import specify_cohort
+    cases = cohort(6, seed=11)
+    local = run(cases, chunk_size=3)
+    with TestClient(create_app(Settings(isolate_compute=False))) as tc, \
+            gc.Client(base_url="http://testserver", http_client=tc) as c:
+        remote = specify_cohort(c, cases, chunk_size=4)
+    assert [r["case"] for r in remote] == [r["case"] for r in local]
+    for a, b in zip(remote, local):
+        for k in a:
+            assert a[k] == pytest.approx(b[k], rel=1e-12) if isinstance(a[k], float) else a[k] == b[k]
