@@ -138,3 +138,11 @@ def test_operator_limits_are_settings():
         r = c.post(STANCE, json={"samples": 101})
         assert r.status_code == 422 and r.json()["field"] == "samples"
         assert c.post(STANCE, json={"samples": 51}).status_code == 200
+
+
+def test_ten_million_samples_are_refused_before_parsing(client):
+    body = b'{"model":"ip","trajectory":{"time_s":[' + b"0," * 10_000_000 + b'0],"q_rad":[[0]]}}'
+    import time
+    t0 = time.perf_counter()
+    r = client.post(GRF, content=body, headers={"content-type": "application/json"})
+    assert r.status_code == 413 and time.perf_counter() - t0 < 5.0

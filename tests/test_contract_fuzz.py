@@ -1,5 +1,5 @@
 """Contract fuzzing of every operation from the app's own OpenAPI document (schemathesis), with a fixed seed and
-a bounded number of cases per operation (9 operations × 40 = 360 in CI): no 5xx, status codes, content types,
+a bounded number of cases per operation (9 operations × 60 = 540 in CI): no 5xx, status codes, content types,
 headers and bodies as documented — in particular every 4xx is application/problem+json with the Problem schema.
 
 "Schema-valid request rejected" (positive data acceptance) is not checked: physics rejects schema-valid set-ups
@@ -25,7 +25,7 @@ CHECKS = (not_a_server_error, status_code_conformance, content_type_conformance,
 
 
 @schema.parametrize()
-@settings(max_examples=40, deadline=None, derandomize=True, database=None,
+@settings(max_examples=60, deadline=None, derandomize=True, database=None,
           phases=[Phase.explicit, Phase.generate], suppress_health_check=list(HealthCheck))
 def test_operation_conforms(case):
     with TestClient(APP) as session:
