@@ -7,7 +7,7 @@ BIN    := $(VENV)/bin
 HOST   ?= 127.0.0.1
 PORT   ?= 8000
 
-.PHONY: serve test install install-dev lock clean
+.PHONY: serve test install install-dev install-bench bench lock clean
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -28,6 +28,14 @@ serve: install
 test: install-dev
 	$(BIN)/python -m pytest
 
+# Benchmarks (not part of the test suite; see bench/RESULTS.md). OpenSim is installed only here.
+install-bench: install-dev
+	$(BIN)/pip install --quiet --require-hashes -r requirements-bench.lock
+
+bench: install-bench
+	$(BIN)/python bench/run.py
+	$(BIN)/python bench/opensim_compare.py
+
 # Regenerate the hashed locks after changing dependencies in pyproject.toml (needs network to PyPI).
 lock: $(BIN)/python
 	$(BIN)/pip install --quiet "uv>=0.5"
@@ -37,6 +45,8 @@ lock: $(BIN)/python
 		--generate-hashes --no-header -q -o requirements-dev.lock
 	$(BIN)/uv pip compile requirements-build.in --python-version 3.11 --python-platform x86_64-manylinux_2_28 \
 		--generate-hashes --no-header -q -o requirements-build.lock
+	$(BIN)/uv pip compile requirements-bench.in -c requirements-dev.lock --python-version 3.11 \
+		--python-platform x86_64-manylinux_2_28 --generate-hashes --no-header -q -o requirements-bench.lock
 
 clean:
 	rm -rf $(VENV) .pytest_cache

@@ -102,21 +102,25 @@ def inverse_dynamics(gm: GaitModel, q, v, a, forces: dict | None = None) -> Inve
         if not (np.all(np.isfinite(f)) and np.all(np.isfinite(p)) and np.all(np.isfinite(mz))):
             raise InvalidInput(f"forces[{name}]", "force, point and couple must be finite")
         ids.setdefault(model.getJointId(name), []).append((f, p, mz))
+    # World spatial force per body, all samples at once (force, moment about the world origin), so the per-sample
+    # loop only moves it into the body frame (oMi⁻¹·F, as RNEA wants) — the loop is Python-bound, keep it short.
+    F_W = {}
+    for jid, specs in ids.items():
+        F = np.zeros((n, 6))
+        for f, p, mz in specs:
+            F[:, 0:2] += f
+            F[:, 5] += p[:, 0] * f[:, 1] - p[:, 1] * f[:, 0] + mz
+        F_W[jid] = F
     data = gm.data()
     tau = np.zeros((n, model.nv))
     fext = pin.StdVec_Force()
     for _ in range(model.njoints):
         fext.append(pin.Force.Zero())
     for i in range(n):
-        if ids:
+        if F_W:
             pin.forwardKinematics(model, data, q[i])
-            for jid in range(model.njoints):
-                fext[jid] = pin.Force.Zero()
-            for jid, specs in ids.items():
-                for f, p, mz in specs:
-                    lin = np.array([f[i, 0], f[i, 1], 0.0])
-                    ang = np.array([0.0, 0.0, p[i, 0] * f[i, 1] - p[i, 1] * f[i, 0] + mz[i]])   # about the origin
-                    fext[jid] = fext[jid] + data.oMi[jid].actInv(pin.Force(lin, ang))
+            for jid, F in F_W.items():
+                fext[jid] = data.oMi[jid].actInv(pin.Force(F[i]))
         tau[i] = pin.rnea(model, data, q[i], v[i], a[i], fext)
     if not np.all(np.isfinite(tau)):
         raise NumericalFailure("inverse_dynamics", "non-finite torques")
