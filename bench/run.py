@@ -2,6 +2,9 @@
 
     python bench/run.py                 # core floors + service (starts its own uvicorn on loopback)
     python bench/run.py --core-only     # skip the service part
+    python bench/run.py --soak 300      # 5-minute soak of the compute endpoints at 80 % of their ceiling;
+                                        # exits 1 on any error, a replaced process or > 5 % RSS
+                                        # growth over its second half
 
 Core floor: per-sample cost of each capability vs the raw Pinocchio calls it needs, on the same model and states.
 Service: closed-loop throughput and latency per endpoint next to a trivial endpoint of the same app (/healthz),
@@ -97,7 +100,13 @@ def core() -> dict:
     return out
 
 
-async def _closed(url, method, body, seconds, concurrency):
+def _send(c, reqs, k):
+    """The k-th request of a round-robin workload ``[(method, url, body), ...]``."""
+    method, url, body = reqs[k % len(reqs)]
+    return c.post(url, json=body) if method == "POST" else c.get(url)
+
+
+async def _closed(reqs, seconds, concurrency):
     import httpx
     lat, ok, bad = [], 0, 0
     deadline = time.perf_counter() + seconds
@@ -106,39 +115,52 @@ async def _closed(url, method, body, seconds, concurrency):
             nonlocal ok, bad
             while time.perf_counter() < deadline:
                 t0 = time.perf_counter()
-                r = await (c.post(url, json=body) if method == "POST" else c.get(url))
+                try:
+                    status = (await _send(c, reqs, ok + bad)).status_code
+                except httpx.HTTPError:                 # a dropped connection is an error, not a crash
+                    status = None
                 lat.append(time.perf_counter() - t0)
-                ok, bad = (ok + 1, bad) if r.status_code == 200 else (ok, bad + 1)
+                ok, bad = (ok + 1, bad) if status == 200 else (ok, bad + 1)
         await asyncio.gather(*(worker() for _ in range(concurrency)))
     return {"rps": ok / seconds, "errors": bad, "p50_ms": 1e3 * statistics.median(lat),
             "p99_ms": 1e3 * float(np.percentile(lat, 99))}
 
 
-async def _open(url, method, body, seconds, rate):
+async def _open(reqs, seconds, rate, on_tick=None):
+    """Requests scheduled at a fixed rate (latency counted from the scheduled time, so queueing shows);
+    ``on_tick(k)`` is called between sends, e.g. to sample RSS during a soak."""
     import httpx
     lat, bad = [], 0
     async with httpx.AsyncClient(timeout=60, limits=httpx.Limits(max_connections=200)) as c:
-        async def one(t_sched):
+        async def one(t_sched, k):
             nonlocal bad
-            r = await (c.post(url, json=body) if method == "POST" else c.get(url))
+            try:
+                status = (await _send(c, reqs, k)).status_code
+            except httpx.HTTPError:
+                status = None
             lat.append(time.perf_counter() - t_sched)
-            bad += r.status_code != 200
+            bad += status != 200
         tasks, t0 = [], time.perf_counter()
         n = int(seconds * rate)
         for k in range(n):
             t_sched = t0 + k / rate
             await asyncio.sleep(max(0.0, t_sched - time.perf_counter()))
-            tasks.append(asyncio.create_task(one(t_sched)))
+            tasks.append(asyncio.create_task(one(t_sched, k)))
+            if on_tick is not None:
+                on_tick(k)
         await asyncio.gather(*tasks)
     return {"rate": rate, "errors": bad, "p50_ms": 1e3 * statistics.median(lat),
             "p99_ms": 1e3 * float(np.percentile(lat, 99))}
 
 
 def _rss_mb(pid) -> float:
-    with open(f"/proc/{pid}/status") as fh:
-        for line in fh:
-            if line.startswith("VmRSS:"):
-                return int(line.split()[1]) / 1024
+    try:
+        with open(f"/proc/{pid}/status") as fh:
+            for line in fh:
+                if line.startswith("VmRSS:"):
+                    return int(line.split()[1]) / 1024
+    except FileNotFoundError:                           # the process is gone (reported by the soak)
+        pass
     return float("nan")
 
 
@@ -148,7 +170,7 @@ def _tree(pid) -> list[int]:
     return kids + [g for k in kids for g in _tree(k)]
 
 
-def service(workers: int, seconds: float) -> dict:
+def _start_server(workers: int):
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
         port = s.getsockname()[1]
@@ -164,20 +186,17 @@ def service(workers: int, seconds: float) -> dict:
         except OSError:
             time.sleep(0.1)
     time.sleep(3)                                       # all workers up
-    pids = _tree(proc.pid)
+    return proc, base, _tree(proc.pid)
+
+
+def service(workers: int, seconds: float) -> dict:
+    proc, base, pids = _start_server(workers)
     rss0 = {p: _rss_mb(p) for p in pids}
-    cases = {
-        "healthz (trivial)": ("GET", "/healthz", None),
-        "stance hat natural": ("POST", "/v1/stance/simulations", {"model": "hat"}),
-        "grf decomposition (ip, 4 samples)": ("POST", "/v1/grf/decompositions",
-                                              {"model": "ip", "trajectory": {"time_s": [0, 0.1, 0.2, 0.3],
-                                                                             "q_rad": [[0.3], [0.2], [0.1], [0.0]]}}),
-        "orthosis dynamic (101)": ("POST", "/v1/orthosis/torque-specifications", {"springs": False}),
-    }
     res = {}
-    for name, (m, path, body) in cases.items():
-        closed = asyncio.run(_closed(base + path, m, body, seconds, concurrency=8))
-        opened = asyncio.run(_open(base + path, m, body, seconds, rate=max(1.0, 0.5 * closed["rps"])))
+    for name, (m, path, body) in CASES.items():
+        reqs = [(m, base + path, body)]
+        closed = asyncio.run(_closed(reqs, seconds, concurrency=8))
+        opened = asyncio.run(_open(reqs, seconds, rate=max(1.0, 0.5 * closed["rps"])))
         res[name] = {"closed": closed, "open_at_half_ceiling": opened}
     rss1 = {p: _rss_mb(p) for p in pids}
     proc.terminate()
@@ -187,6 +206,50 @@ def service(workers: int, seconds: float) -> dict:
         r["throughput_vs_trivial"] = r["closed"]["rps"] / trivial
     return {"workers": workers, "seconds_per_phase": seconds, "endpoints": res,
             "rss_mb_start": rss0, "rss_mb_end": rss1}
+
+
+def soak(workers: int, seconds: float, fraction: float = 0.8) -> dict:
+    """Round-robin over the three compute endpoints: the closed-loop ceiling of that mix (10 s, which also warms
+    the caches), then an open-loop run at ``fraction`` of it for ``seconds``, RSS of every process sampled every
+    ~10 s. Growth is judged over the second half of the soak (the sample at half time to the end): a worker's first
+    requests load code paths and caches (one worker may see none during the ceiling phase), a leak keeps growing."""
+    proc, base, pids = _start_server(workers)
+    reqs = [(m, base + path, body) for name, (m, path, body) in CASES.items() if not name.startswith("healthz")]
+    rss_cold = {p: _rss_mb(p) for p in pids}
+    ceiling = asyncio.run(_closed(reqs, 10.0, concurrency=8))
+    rss_warm = {p: _rss_mb(p) for p in pids}
+    rate = fraction * ceiling["rps"]
+    samples, every, t_start = [], max(1, int(10 * rate)), time.perf_counter()
+    def tick(k):
+        if k % every == 0:
+            samples.append((time.perf_counter() - t_start, {p: _rss_mb(p) for p in _tree(proc.pid)}))
+    run = asyncio.run(_open(reqs, seconds, rate, on_tick=tick))
+    pids_end = _tree(proc.pid)
+    rss_end = {p: _rss_mb(p) for p in pids_end}
+    proc.terminate()
+    proc.wait(timeout=30)
+    mid = next(r for t, r in samples if t >= seconds / 2) if samples else rss_warm
+    kept = [p for p in pids if p in rss_end and p in mid]
+    growth = max((rss_end[p] - mid[p]) / mid[p] for p in kept) if kept else float("nan")
+    growth_warm = max((rss_end[p] - rss_warm[p]) / rss_warm[p] for p in kept) if kept else float("nan")
+    peak = max(max(r.values()) for r in [r for _, r in samples] + [rss_end])
+    return {"workers": workers, "seconds": seconds, "mix": [r[1].split(base)[1] for r in reqs],
+            "ceiling": ceiling, "rate": rate, "fraction_of_ceiling": fraction, "open_loop": run,
+            "requests": int(seconds * rate), "rss_mb_cold": rss_cold, "rss_mb_warm": rss_warm, "rss_mb_end": rss_end,
+            "rss_mb_peak": peak, "max_growth_second_half": growth, "max_growth_warm_to_end": growth_warm,
+            "rss_mb_timeline": [{"t_s": round(t, 1), **{str(p): round(v, 1) for p, v in r.items()}}
+                                for t, r in samples],
+            "processes_replaced": sorted(set(pids) - set(pids_end))}
+
+
+CASES = {
+        "healthz (trivial)": ("GET", "/healthz", None),
+        "stance hat natural": ("POST", "/v1/stance/simulations", {"model": "hat"}),
+        "grf decomposition (ip, 4 samples)": ("POST", "/v1/grf/decompositions",
+                                              {"model": "ip", "trajectory": {"time_s": [0, 0.1, 0.2, 0.3],
+                                                                             "q_rad": [[0.3], [0.2], [0.1], [0.0]]}}),
+        "orthosis dynamic (101)": ("POST", "/v1/orthosis/torque-specifications", {"springs": False}),
+}
 
 
 def machine() -> dict:
@@ -207,15 +270,24 @@ def main() -> int:
     ap.add_argument("--core-only", action="store_true")
     ap.add_argument("--seconds", type=float, default=5.0)
     ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--soak", type=float, metavar="SECONDS",
+                    help="instead: a soak of the compute endpoints at 80%% of their measured ceiling")
     ap.add_argument("--json", help="also write the raw results to this file")
     a = ap.parse_args()
-    out = {"machine": machine(), "core": core()}
-    if not a.core_only:
-        out["service"] = service(a.workers, a.seconds)
+    if a.soak:
+        out = {"machine": machine(), "soak": soak(a.workers, a.soak)}
+    else:
+        out = {"machine": machine(), "core": core()}
+        if not a.core_only:
+            out["service"] = service(a.workers, a.seconds)
     print(json.dumps(out, indent=2, default=float))
     if a.json:
         with open(a.json, "w") as fh:
             json.dump(out, fh, indent=2, default=float)
+    if a.soak:
+        s_ = out["soak"]
+        return int(s_["ceiling"]["errors"] + s_["open_loop"]["errors"] > 0 or s_["processes_replaced"]
+                   or not s_["max_growth_second_half"] <= 0.05)
     return 0
 
 

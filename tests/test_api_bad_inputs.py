@@ -46,6 +46,8 @@ CATALOGUE = [
                                     "cadence_cycles_per_min": 50}, 422, "kinematics.hip_flexion_deg",
      "not periodic: the last sample differs from the first by 29.0° (more than 10°); give exactly one gait cycle, "
      "0–100 % inclusive"),
+    ("farrell with its own output grid", ORTHO, {"method": "farrell", "samples": 1001}, 422, "samples",
+     "the farrell method runs on its listing's grid of 100 samples per cycle (0–99 %): omit samples or give 100"),
     ("angles without cadence", ORTHO, {"kinematics": {"hip_flexion_deg": [0.0] * 30, "knee_flexion_deg": [0.0] * 30}},
      422, "cadence_cycles_per_min", "required when the angle histories have no time_s"),
     ("measured rule without GRF", ORTHO, {"double_support": "measured"}, 422, "measured_grf",

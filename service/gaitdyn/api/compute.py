@@ -1,8 +1,10 @@
 """Per-request CPU-time budget: compute endpoints run their work in a ``pebble.ProcessPool`` whose timeout kills the
 worker process, so a runaway computation is really stopped (a thread or ``asyncio.wait_for`` timeout would not stop
 CPU-bound Pinocchio code), the client gets 504 problem+json, and the pool starts a fresh worker for the next
-request. Workers are started with ``spawn`` (no fork of a threaded server) and warm their models on start-up; an
-``RLIMIT_CPU`` slightly above the budget is a backstop inside each worker.
+request. Workers are started with ``spawn`` (no fork of a threaded server) and warm their models on start-up.
+A soft ``RLIMIT_CPU`` is a backstop inside each worker; RLIMIT_CPU counts the process's whole lifetime, so it is
+re-armed before every task at (CPU used so far + budget + 2 s) — a fixed limit would kill a long-lived worker
+after its first half-minute of accumulated work (the 5-minute soak found exactly that).
 
 With ``isolate_compute=False`` (tests, profiling) the work runs in the request thread with no budget.
 """
@@ -33,12 +35,27 @@ class ComputeUnavailable(Exception):
     """The worker died for another reason (503)."""
 
 
-def _init_worker(budget_s: float) -> None:
-    soft = int(budget_s) + 2
+def _arm_cpu_limit(budget_s: float) -> None:
+    """Soft RLIMIT_CPU at this process's CPU time so far + budget + 2 s (never above the hard limit)."""
+    usage = resource.getrusage(resource.RUSAGE_SELF)
+    soft = int(usage.ru_utime + usage.ru_stime + budget_s) + 2
     try:
-        resource.setrlimit(resource.RLIMIT_CPU, (soft, soft + 1))
+        _, hard = resource.getrlimit(resource.RLIMIT_CPU)
+        if hard != resource.RLIM_INFINITY:
+            soft = min(soft, hard)
+        resource.setrlimit(resource.RLIMIT_CPU, (soft, hard))
     except (ValueError, OSError):     # pragma: no cover - platform without RLIMIT_CPU
         pass
+
+
+def _run_budgeted(budget_s: float, fn: Callable[..., Any], args: tuple) -> Any:
+    """Worker side of ``ComputePool.run``: re-arm the CPU backstop, then compute."""
+    _arm_cpu_limit(budget_s)
+    return fn(*args)
+
+
+def _init_worker(budget_s: float) -> None:
+    _arm_cpu_limit(budget_s)
     from ..body import MODEL_NAMES
     from ..dynamics import load_model
     for name in MODEL_NAMES:
@@ -59,7 +76,7 @@ class ComputePool:
     def run(self, fn: Callable[..., Any], *args: Any) -> Any:
         if self.pool is None:
             return fn(*args)
-        future = self.pool.schedule(fn, args=args, timeout=self.budget_s)
+        future = self.pool.schedule(_run_budgeted, args=(self.budget_s, fn, args), timeout=self.budget_s)
         try:
             return future.result()
         except FutureTimeout:

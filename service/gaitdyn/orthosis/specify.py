@@ -79,13 +79,15 @@ def specify_torque(subject: Subject | None = None, kinematics: ClinicalKinematic
                    cadence_cycles_per_min: float | None = None, method: str = "dynamic",
                    double_support: str = "smooth_transition", friction_coefficient: float = 0.8,
                    measured_grf: dict | None = None, motor: MotorData | dict | None = None,
-                   ground_slope_deg: float = 0.0, filter_cutoff_hz: float | None = 6.0, samples: int = 101,
+                   ground_slope_deg: float = 0.0, filter_cutoff_hz: float | None = 6.0, samples: int | None = None,
                    double_support_percent: float = 12.0, base_cutoff_hz: float | None = 6.0,
                    contact_model: str = "rollover", rollover_radius_fraction: float = 0.3,
                    farrell: FarrellOptions | None = None,
                    springs: bool = True, sensitivity: bool = False) -> TorqueSpecification:
     """Servomotor specification over one gait cycle. Defaults: Winter's Appendix A stride at his cadence (60.8
-    cycles/min) on the reference subject, ``dynamic`` method with a smooth load transition.
+    cycles/min) on the reference subject, ``dynamic`` method with a smooth load transition. ``samples``: output
+    samples over 0–100 % for ``dynamic`` (default 101); ``farrell`` is defined on its listing's grid of 100
+    samples per cycle (0–99 %) and accepts only that (or None).
     Raises :class:`~gaitdyn.errors.InvalidInput` (or InvalidBody) naming the offending field."""
     if method not in METHODS:
         raise InvalidInput("method", f"must be one of {', '.join(METHODS)}")
@@ -93,8 +95,14 @@ def specify_torque(subject: Subject | None = None, kinematics: ClinicalKinematic
         raise InvalidInput("double_support", f"must be one of {', '.join(DOUBLE_SUPPORT_RULES)}")
     if double_support == "measured" and measured_grf is None:
         raise InvalidInput("measured_grf", "double_support='measured' needs measured per-foot GRF")
-    if not (isinstance(samples, int) and 21 <= samples <= 2001):
-        raise InvalidInput("samples", "must be an integer from 21 to 2001")
+    if method == "farrell":
+        if samples is not None and samples != NPCYCL:
+            raise InvalidInput("samples", f"the farrell method runs on its listing's grid of {NPCYCL} samples per "
+                                          f"cycle (0–99 %): omit samples or give {NPCYCL}")
+    else:
+        samples = 101 if samples is None else samples
+        if not (isinstance(samples, int) and not isinstance(samples, bool) and 21 <= samples <= 2001):
+            raise InvalidInput("samples", "must be an integer from 21 to 2001")
     if not 1.0 <= double_support_percent <= 25.0:
         raise InvalidInput("double_support_percent", "must be between 1 and 25 % of the cycle")
     if not -15.0 <= ground_slope_deg <= 15.0:

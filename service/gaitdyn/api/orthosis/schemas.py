@@ -87,7 +87,9 @@ class TorqueSpecificationRequest(RequestModel):
     measured_grf: MeasuredGRFIn | None = None
     ground_slope_deg: Finite(ge=-15.0, le=15.0, description="uphill + [deg]") = 0.0
     filter_cutoff_hz: Finite(ge=1.0, le=50.0, description="periodic zero-lag low-pass [Hz]; null: off") | None = 6.0
-    samples: int = Field(101, ge=21, le=MAX_OUTPUT_SAMPLES, strict=True, description="output samples, 0–100 %")
+    samples: Annotated[int, Field(ge=21, le=MAX_OUTPUT_SAMPLES, strict=True)] | None = Field(
+        None, description="output samples over 0–100 % for the dynamic method (default 101); the farrell method is "
+                          "defined on its listing's grid of 100 samples per cycle (0–99 %) and accepts only 100")
     motor: MotorIn | None = Field(None, description="applied to hips and knees")
     springs: bool = True
     sensitivity: bool = Field(False, description="peaks at cadence ±10 % and segment masses ±10 % (4 more runs)")
