@@ -209,14 +209,14 @@ def service(workers: int, seconds: float) -> dict:
 
 
 def soak(workers: int, seconds: float, fraction: float = 0.8) -> dict:
-    """Round-robin over the three compute endpoints: the closed-loop ceiling of that mix (10 s, which also warms
-    the caches), then an open-loop run at ``fraction`` of it for ``seconds``, RSS of every process sampled every
+    """Round-robin over the three compute endpoints: the closed-loop ceiling of that mix (20 s, 16 connections; it
+    also warms the caches), then an open-loop run at ``fraction`` of it for ``seconds``, RSS of every process sampled every
     ~10 s. Growth is judged over the second half of the soak (the sample at half time to the end): a worker's first
     requests load code paths and caches (one worker may see none during the ceiling phase), a leak keeps growing."""
     proc, base, pids = _start_server(workers)
     reqs = [(m, base + path, body) for name, (m, path, body) in CASES.items() if not name.startswith("healthz")]
     rss_cold = {p: _rss_mb(p) for p in pids}
-    ceiling = asyncio.run(_closed(reqs, 10.0, concurrency=8))
+    ceiling = asyncio.run(_closed(reqs, 20.0, concurrency=16))   # enough connections for every worker
     rss_warm = {p: _rss_mb(p) for p in pids}
     rate = fraction * ceiling["rps"]
     samples, every, t_start = [], max(1, int(10 * rate)), time.perf_counter()
