@@ -191,16 +191,18 @@ def _start_server(workers: int):
 
 def service(workers: int, seconds: float) -> dict:
     proc, base, pids = _start_server(workers)
-    rss0 = {p: _rss_mb(p) for p in pids}
-    res = {}
-    for name, (m, path, body) in CASES.items():
-        reqs = [(m, base + path, body)]
-        closed = asyncio.run(_closed(reqs, seconds, concurrency=8))
-        opened = asyncio.run(_open(reqs, seconds, rate=max(1.0, 0.5 * closed["rps"])))
-        res[name] = {"closed": closed, "open_at_half_ceiling": opened}
-    rss1 = {p: _rss_mb(p) for p in pids}
-    proc.terminate()
-    proc.wait(timeout=30)
+    try:
+        rss0 = {p: _rss_mb(p) for p in pids}
+        res = {}
+        for name, (m, path, body) in CASES.items():
+            reqs = [(m, base + path, body)]
+            closed = asyncio.run(_closed(reqs, seconds, concurrency=8))
+            opened = asyncio.run(_open(reqs, seconds, rate=max(1.0, 0.5 * closed["rps"])))
+            res[name] = {"closed": closed, "open_at_half_ceiling": opened}
+        rss1 = {p: _rss_mb(p) for p in pids}
+    finally:                                            # never leave a server holding the port
+        proc.terminate()
+        proc.wait(timeout=30)
     trivial = res["healthz (trivial)"]["closed"]["rps"]
     for name, r in res.items():
         r["throughput_vs_trivial"] = r["closed"]["rps"] / trivial
@@ -209,26 +211,28 @@ def service(workers: int, seconds: float) -> dict:
 
 
 def soak(workers: int, seconds: float, fraction: float = 0.8) -> dict:
-    """Round-robin over the three compute endpoints: the closed-loop ceiling of that mix (20 s, 16 connections; it
-    also warms the caches), then an open-loop run at ``fraction`` of it for ``seconds``, RSS of every process sampled every
-    ~10 s. Growth is judged over the second half of the soak (the sample at half time to the end): a worker's first
+    """Round-robin over the three compute endpoints: the closed-loop ceiling of that mix (20 s, 16 connections;
+    it also warms the caches), then an open-loop run at ``fraction`` of it for ``seconds``, RSS of every process
+    sampled every ~10 s. Growth is judged over the second half of the soak (the sample at half time to the end): a worker's first
     requests load code paths and caches (one worker may see none during the ceiling phase), a leak keeps growing."""
     proc, base, pids = _start_server(workers)
     reqs = [(m, base + path, body) for name, (m, path, body) in CASES.items() if not name.startswith("healthz")]
-    rss_cold = {p: _rss_mb(p) for p in pids}
-    ceiling = asyncio.run(_closed(reqs, 20.0, concurrency=16))   # enough connections for every worker
-    rss_warm = {p: _rss_mb(p) for p in pids}
-    rate = fraction * ceiling["rps"]
-    samples, every, t_start = [], max(1, int(10 * rate)), time.perf_counter()
-    def tick(k):
-        if k % every == 0:
-            samples.append((time.perf_counter() - t_start, {p: _rss_mb(p) for p in _tree(proc.pid)}))
-    run = asyncio.run(_open(reqs, seconds, rate, on_tick=tick))
-    pids_end = _tree(proc.pid)
-    rss_end = {p: _rss_mb(p) for p in pids_end}
-    proc.terminate()
-    proc.wait(timeout=30)
-    mid = next(r for t, r in samples if t >= seconds / 2) if samples else rss_warm
+    try:
+        rss_cold = {p: _rss_mb(p) for p in pids}
+        ceiling = asyncio.run(_closed(reqs, 20.0, concurrency=16))   # enough connections for every worker
+        rss_warm = {p: _rss_mb(p) for p in pids}
+        rate = fraction * ceiling["rps"]
+        samples, every, t_start = [], max(1, int(10 * rate)), time.perf_counter()
+        def tick(k):
+            if k % every == 0:
+                samples.append((time.perf_counter() - t_start, {p: _rss_mb(p) for p in _tree(proc.pid)}))
+        run = asyncio.run(_open(reqs, seconds, rate, on_tick=tick))
+        pids_end = _tree(proc.pid)
+        rss_end = {p: _rss_mb(p) for p in pids_end}
+        mid = next((r for t, r in samples if t >= seconds / 2), rss_end)   # short runs: no mid sample
+    finally:                                            # never leave a server holding the port
+        proc.terminate()
+        proc.wait(timeout=30)
     kept = [p for p in pids if p in rss_end and p in mid]
     growth = max((rss_end[p] - mid[p]) / mid[p] for p in kept) if kept else float("nan")
     growth_warm = max((rss_end[p] - rss_warm[p]) / rss_warm[p] for p in kept) if kept else float("nan")
@@ -243,12 +247,12 @@ def soak(workers: int, seconds: float, fraction: float = 0.8) -> dict:
 
 
 CASES = {
-        "healthz (trivial)": ("GET", "/healthz", None),
-        "stance hat natural": ("POST", "/v1/stance/simulations", {"model": "hat"}),
-        "grf decomposition (ip, 4 samples)": ("POST", "/v1/grf/decompositions",
-                                              {"model": "ip", "trajectory": {"time_s": [0, 0.1, 0.2, 0.3],
-                                                                             "q_rad": [[0.3], [0.2], [0.1], [0.0]]}}),
-        "orthosis dynamic (101)": ("POST", "/v1/orthosis/torque-specifications", {"springs": False}),
+    "healthz (trivial)": ("GET", "/healthz", None),
+    "stance hat natural": ("POST", "/v1/stance/simulations", {"model": "hat"}),
+    "grf decomposition (ip, 4 samples)": ("POST", "/v1/grf/decompositions",
+                                          {"model": "ip", "trajectory": {"time_s": [0, 0.1, 0.2, 0.3],
+                                                                         "q_rad": [[0.3], [0.2], [0.1], [0.0]]}}),
+    "orthosis dynamic (101)": ("POST", "/v1/orthosis/torque-specifications", {"springs": False}),
 }
 
 
