@@ -40,8 +40,8 @@ import numpy as np
 from scipy.interpolate import CubicSpline
 
 import gaitdyn
-from gaitdyn.body import BodyModel, Link, Segment, body_to_urdf
-from gaitdyn.dynamics import GaitModel, floating_base_motion, inverse_dynamics, model_from_urdf, segment_angle
+from gaitdyn.body import Segment
+from gaitdyn.dynamics import GaitModel, chain_model, floating_base_motion, inverse_dynamics, segment_angle
 
 FOLDER = "isb_invdyn_benchmark_running_vandenbogert"
 G = 9.81
@@ -81,12 +81,8 @@ def gaitdyn_model(lengths, params) -> GaitModel:
                     params[s]["com_from_proximal_fraction_of_segment_length"] * lengths[s],
                     params[s]["moment_of_inertia_about_com_kg_m2"], p, d, True, "ISB benchmark")
             for s, p, d in SEGMENTS]
-    links = (Link("thigh", None, None, "low", "high"), Link("shank", "knee", "thigh", "low", "high"),
-             Link("foot", "ankle", "shank", "low", "high"))
-    body = BodyModel("isb_leg", "isb", tuple(segs), links, (), (), G, True, "ISB benchmark leg")
-    xml = body_to_urdf(body)
-    return GaitModel("isb_leg", model_from_urdf(xml, gravity_m_s2=G, floating_base=True), xml, body, True,
-                     ("knee", "ankle"))
+    return chain_model("isb_leg", segs, ("knee", "ankle"), preset="isb", gravity_m_s2=G,
+                       description="ISB benchmark leg")
 
 
 def angles(c):

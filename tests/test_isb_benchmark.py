@@ -13,8 +13,8 @@ import csv
 import numpy as np
 import pytest
 
-from gaitdyn.body import BodyModel, Link, Segment, body_to_urdf
-from gaitdyn.dynamics import GaitModel, floating_base_motion, inverse_dynamics, model_from_urdf, segment_angle
+from gaitdyn.body import Segment
+from gaitdyn.dynamics import GaitModel, chain_model, floating_base_motion, inverse_dynamics, segment_angle
 
 FOLDER = "isb_invdyn_benchmark_running_vandenbogert"
 
@@ -46,12 +46,8 @@ def _leg_model(c, params) -> GaitModel:
         L = float(lengths[name].mean())
         segs.append(Segment(name, float(p["mass_kg"]), L, float(p["com_from_proximal_fraction_of_segment_length"]) * L,
                             float(p["moment_of_inertia_about_com_kg_m2"]), *ends[name], True, "ISB benchmark"))
-    links = (Link("thigh", None, None, "low", "high"), Link("shank", "knee", "thigh", "low", "high"),
-             Link("foot", "ankle", "shank", "low", "high"))
-    body = BodyModel("isb_leg", "isb", tuple(segs), links, (), (), 9.81, True, "ISB benchmark leg")
-    xml = body_to_urdf(body)
-    return GaitModel("isb_leg", model_from_urdf(xml, gravity_m_s2=9.81, floating_base=True), xml, body, True,
-                     ("knee", "ankle"))
+    return chain_model("isb_leg", segs, ("knee", "ankle"), preset="isb", gravity_m_s2=9.81,
+                       description="ISB benchmark leg")
 
 
 def test_isb_moments_reproduced(isb):
@@ -74,3 +70,12 @@ def test_isb_moments_reproduced(isb):
     f_err = np.linalg.norm(out.base_force_W[sel], axis=1) - c["true_hip_force_magnitude_N"][sel]
     assert np.sqrt(np.mean(f_err ** 2)) <= 0.5, np.sqrt(np.mean(f_err ** 2))   # N, against ~1 kN at impact
     print("ISB RMS moment errors [N·m]:", errors, "hip force RMS error [N]:", np.sqrt(np.mean(f_err ** 2)))
+
+
+def test_chain_model_needs_one_joint_between_segments(isb):
+    from gaitdyn.errors import InvalidModel
+    c, params = isb
+    gm = _leg_model(c, params)
+    assert gm.joint_names == ("knee", "ankle") and gm.nv == 3 + 2
+    with pytest.raises(InvalidModel, match="3 segments needs 2 joints"):
+        chain_model("bad", gm.body.segments, ("knee",))

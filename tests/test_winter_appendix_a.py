@@ -23,8 +23,8 @@ import numpy as np
 import pytest
 from scipy.signal import butter, filtfilt
 
-from gaitdyn.body import BodyModel, Link, Segment, body_to_urdf, winter_segment
-from gaitdyn.dynamics import GaitModel, floating_base_motion, inverse_dynamics, model_from_urdf, segment_angle
+from gaitdyn.body import Segment, winter_segment
+from gaitdyn.dynamics import GaitModel, chain_model, floating_base_motion, inverse_dynamics, segment_angle
 
 FOLDER = "winter_appendix_a_walking"
 FS_HZ = 69.9
@@ -57,12 +57,8 @@ def _leg(pts) -> GaitModel:
         m = w.mass_fraction * MASS_KG
         segs.append(Segment(name, m, L, w.com_from_proximal_fraction * L, m * (w.radius_of_gyration_fraction * L) ** 2,
                             prox, dist, True, f"Winter Table 4.1 {row}, {MASS_KG} kg"))
-    links = (Link("thigh", None, None, "low", "high"), Link("leg", "knee", "thigh", "low", "high"),
-             Link("foot", "ankle", "leg", "low", "high"))
-    body = BodyModel("winter_leg", "winter", tuple(segs), links, (), (), 9.81, True, "Winter Appendix A right leg")
-    xml = body_to_urdf(body)
-    return GaitModel("winter_leg", model_from_urdf(xml, gravity_m_s2=9.81, floating_base=True), xml, body, True,
-                     ("knee", "ankle"))
+    return chain_model("winter_leg", segs, ("knee", "ankle"), preset="winter", gravity_m_s2=9.81,
+                       description="Winter Appendix A right leg")
 
 
 def test_published_knee_and_hip_moments(trial):

@@ -4,7 +4,7 @@ from .core import (COMState, aba, as_vector, bias_forces, com_kinematics, extern
                    kinetic_energy, mass_matrix, potential_energy, rnea)
 from .grf import GRFSplit, RootWrench, grf_by_cause, grf_centroidal, grf_newton, grf_root_wrench
 from .inverse import InverseDynamics, floating_base_motion, inverse_dynamics, segment_angle
-from .loading import GaitModel, load_model, load_urdf, model_from_urdf
+from .loading import GaitModel, chain_model, load_model, load_urdf, model_from_urdf
 from .urdf_check import validate_planar_urdf
 
 __all__ = [
@@ -12,5 +12,5 @@ __all__ = [
     "kinetic_energy", "mass_matrix", "potential_energy", "rnea",
     "GRFSplit", "RootWrench", "grf_by_cause", "grf_centroidal", "grf_newton", "grf_root_wrench",
     "InverseDynamics", "floating_base_motion", "inverse_dynamics", "segment_angle",
-    "GaitModel", "load_model", "load_urdf", "model_from_urdf", "validate_planar_urdf",
+    "GaitModel", "chain_model", "load_model", "load_urdf", "model_from_urdf", "validate_planar_urdf",
 ]

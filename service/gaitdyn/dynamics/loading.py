@@ -13,13 +13,13 @@ from functools import lru_cache
 import numpy as np
 import pinocchio as pin
 
-from ..body import BodyModel, Subject, body_to_urdf, build_body
+from ..body import BodyModel, Link, Segment, Subject, body_to_urdf, build_body
 from ..body.anthropometry import G_SI
 from ..errors import InvalidModel
 from .core import symmetrize_upper
 from .urdf_check import validate_planar_urdf
 
-__all__ = ["GaitModel", "load_model", "load_urdf", "model_from_urdf"]
+__all__ = ["GaitModel", "chain_model", "load_model", "load_urdf", "model_from_urdf"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -76,6 +76,25 @@ class GaitModel:
 
     def neutral(self) -> np.ndarray:
         return pin.neutral(self.model)
+
+
+def chain_model(name: str, segments: tuple[Segment, ...] | list[Segment], joints: tuple[str, ...] | list[str], *,
+                preset: str = "given", gravity_m_s2: float = G_SI, description: str = "") -> GaitModel:
+    """A serial chain on a planar floating base at the first segment's high end (e.g. a leg from the hip: thigh,
+    shank, foot). Segment k+1 hangs from segment k's low end by the hinge ``joints[k]``; each hinge angle is the
+    child's segment angle minus the parent's (counter-clockwise +, the proximal segment acting on the distal).
+    Used to run inverse dynamics on measured segment chains (ISB benchmark, Winter's Appendix A leg)."""
+    segments = tuple(segments)
+    if len(joints) != len(segments) - 1:
+        raise InvalidModel("joints", f"a chain of {len(segments)} segments needs {len(segments) - 1} joints, "
+                                     f"got {len(joints)}")
+    links = (Link(segments[0].name, None, None, "low", "high"),) + tuple(
+        Link(child.name, joint, parent.name, "low", "high")
+        for parent, child, joint in zip(segments, segments[1:], joints))
+    body = BodyModel(name, preset, segments, links, (), (), gravity_m_s2, True, description or name)
+    xml = body_to_urdf(body)
+    return GaitModel(name, model_from_urdf(xml, gravity_m_s2=gravity_m_s2, floating_base=True), xml, body, True,
+                     tuple(joints))
 
 
 def model_from_urdf(xml: str, *, gravity_m_s2: float = G_SI, floating_base: bool = False) -> pin.Model:
