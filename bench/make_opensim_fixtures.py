@@ -1,12 +1,14 @@
 """Generate the OpenSim parity fixtures of ``tests/trials/opensim_fixtures/`` with OpenSim 4.6 (bench-only package).
 
-Two planar models built through OpenSim's API and printed to ``.osim``:
+Two planar models built through OpenSim's API and printed to ``.osim``, and OpenSim's own planar gait model:
 
 - ``leg_pin.osim``: ground → thigh by a PlanarJoint (hip path free), PinJoint knee and ankle, offset frames with
   translations and a rotation about z, a COM off the segment axis; one ExternalForce on the foot.
 - ``biped_spline_knee.osim``: ground → pelvis by a PlanarJoint; each side a PinJoint hip, a **CustomJoint knee**
   whose rotation is the knee angle and whose x and y translations are **SimmSplines of the knee angle** (the
   shape of gait2392's knee, in metres), a PinJoint ankle and a WeldJoint toe block; one ExternalForce per foot.
+- ``gait10dof18musc_subject01.osim`` (committed, not generated: see the folder's README): opensim-core's planar
+  10-dof gait model in the OpenSim 3 format, with that test's own ExternalLoads layout.
 
 Motions are smooth sums of sines sampled at 100 Hz (``*_coordinates.mot``, degrees), loads are smooth forces with a
 moving point and a free torque (``*_grf.mot`` + ``*_external_loads.xml``, same time base), and OpenSim's
@@ -162,6 +164,71 @@ def biped():
     return m, coords, t, motion, rot, loads, grf
 
 
+def gait10dof():
+    """OpenSim's own planar gait model (``gait10dof18musc_subject01.osim`` of opensim-core's CMC tests, OpenSim 3
+    format: joints inside their bodies, a Yamaguchi–Zajac CustomJoint knee whose translations are SimmSplines of the
+    knee angle, a CustomJoint pelvis with a constant z offset), muscles and display data removed (README), read as
+    it is — not printed by OpenSim 4.6. Loads through that test's own ExternalLoads file (forces on ``calcn_r`` and
+    ``calcn_l``, columns ``ground_force_v*``/``1_ground_force_v*``, 3.x ``<datafile>``)."""
+    m = osim.Model(str(OUT / "gait10dof18musc_subject01.osim"))
+    m.initSystem()
+    coords = [m.getCoordinateSet().get(i).getName() for i in range(m.getCoordinateSet().getSize())]
+    t = np.arange(0, DURATION + 1e-9, 1 / RATE)
+    w = 2 * np.pi / DURATION
+    motion = {"pelvis_tilt": np.degrees(-0.05 + 0.04 * np.sin(2 * w * t)), "pelvis_tx": 0.6 + 1.3 * t,
+              "pelvis_ty": 0.95 + 0.025 * np.cos(2 * w * t), "lumbar_extension": np.degrees(-0.1 + 0.03 * np.sin(2 * w * t))}
+    for s, ph in (("r", 0.0), ("l", np.pi)):
+        motion[f"hip_flexion_{s}"] = np.degrees(0.35 * np.sin(w * t + ph) + 0.1)
+        motion[f"knee_angle_{s}"] = np.degrees(-0.55 + 0.5 * np.sin(w * t + ph + 1.2))   # -60°…+3° (flexion −)
+        motion[f"ankle_angle_{s}"] = np.degrees(0.15 * np.sin(2 * w * t + ph))
+    motion = {c: motion[c] for c in coords}
+    rot = {c for c in coords if c not in ("pelvis_tx", "pelvis_ty")}
+    loads = None                                     # the CMC test's own ExternalLoads file (see run)
+    grf = {}
+    for side, ph, p, q in (("r", 0.0, "ground_force_", "ground_torque_"), ("l", np.pi, "1_ground_force_", "1_ground_torque_")):
+        grf.update({f"{p}vx": 60 * np.sin(w * t + ph), f"{p}vy": 380 + 280 * np.sin(w * t + ph), f"{p}vz": 0 * t,
+                    f"{p}px": 0.6 + 1.3 * t + 0.12 * np.sin(w * t + ph), f"{p}py": 0 * t,
+                    f"{p}pz": (0.08 if side == "r" else -0.08) + 0 * t,
+                    f"{q}x": 0 * t, f"{q}y": 0 * t, f"{q}z": 2 * np.cos(w * t + ph)})
+    return m, coords, t, motion, rot, loads, grf
+
+
+#: gait10dof18musc_subject01_walk_grf.xml of opensim-core's CMC tests (commit 214d2022), comments removed and the
+#: data file renamed to ours: OpenSim 3 ExternalLoads, one ExternalForce per calcaneus, everything in ground.
+GAIT10DOF_LOADS = """<?xml version="1.0" encoding="UTF-8" ?>
+<OpenSimDocument Version="30000">
+	<ExternalLoads name="WalkingGRF">
+		<objects>
+			<ExternalForce name="right">
+				<isDisabled>false</isDisabled>
+				<applied_to_body>calcn_r</applied_to_body>
+				<force_expressed_in_body>ground</force_expressed_in_body>
+				<point_expressed_in_body>ground</point_expressed_in_body>
+				<force_identifier>ground_force_v</force_identifier>
+				<point_identifier>ground_force_p</point_identifier>
+				<torque_identifier>ground_torque_</torque_identifier>
+				<data_source_name>Unassigned</data_source_name>
+			</ExternalForce>
+			<ExternalForce name="left">
+				<isDisabled>false</isDisabled>
+				<applied_to_body>calcn_l</applied_to_body>
+				<force_expressed_in_body>ground</force_expressed_in_body>
+				<point_expressed_in_body>ground</point_expressed_in_body>
+				<force_identifier>1_ground_force_v</force_identifier>
+				<point_identifier>1_ground_force_p</point_identifier>
+				<torque_identifier>1_ground_torque_</torque_identifier>
+				<data_source_name>Unassigned</data_source_name>
+			</ExternalForce>
+		</objects>
+		<groups />
+		<datafile>gait10dof18musc_grf.mot</datafile>
+		<external_loads_model_kinematics_file />
+		<lowpass_cutoff_frequency_for_load_kinematics>-1</lowpass_cutoff_frequency_for_load_kinematics>
+	</ExternalLoads>
+</OpenSimDocument>
+"""
+
+
 def write_mot(path: Path, t, cols: dict, in_degrees: bool):
     names = list(cols)
     with open(path, "w") as fh:
@@ -190,9 +257,10 @@ def external_loads(path: Path, grf_path: Path, loads: dict):
 
 def run(case):
     m, coords, t, motion, rot, loads, grf = case()
-    stem = m.getName()
-    osim_path = OUT / f"{stem}.osim"
-    m.printToXML(str(osim_path))
+    stem = "gait10dof18musc" if loads is None else m.getName()
+    osim_path = OUT / (f"{stem}.osim" if loads is not None else "gait10dof18musc_subject01.osim")
+    if loads is not None:                           # our models: OpenSim's print; the CMC model stays as it is
+        m.printToXML(str(osim_path))
     if stem == "biped_spline_knee":                 # PinJoint knees → CustomJoints, then OpenSim's own print
         osim_path.write_text(to_custom_knees(osim_path.read_text()))
         osim.Model(str(osim_path)).printToXML(str(osim_path))
@@ -200,7 +268,10 @@ def run(case):
     write_mot(coords_path, t, motion, True)
     write_mot(grf_path, t, grf, False)
     xml = OUT / f"{stem}_external_loads.xml"
-    external_loads(xml, grf_path, loads)
+    if loads is None:
+        xml.write_text(GAIT10DOF_LOADS)
+    else:
+        external_loads(xml, grf_path, loads)
     tool = osim.InverseDynamicsTool()
     model = osim.Model(str(osim_path))
     tool.setModel(model)
@@ -220,3 +291,4 @@ if __name__ == "__main__":
     OUT.mkdir(parents=True, exist_ok=True)
     run(leg_pin)
     run(biped)
+    run(gait10dof)

@@ -34,8 +34,12 @@ def c3d_bytes(ref_data):
     return (ref_data / C3D[0] / C3D[1]).read_bytes()
 
 
+MODEL_FILE = {"gait10dof18musc": "gait10dof18musc_subject01.osim"}      # OpenSim's own model keeps its name
+
+
 def _opensim_files(stem="biped_spline_knee"):
-    return {"model": (f"{stem}.osim", (FIX / f"{stem}.osim").read_bytes()),
+    model = MODEL_FILE.get(stem, f"{stem}.osim")
+    return {"model": (model, (FIX / model).read_bytes()),
             "coordinates": ("ik.mot", (FIX / f"{stem}_coordinates.mot").read_bytes()),
             "grf": ("grf.mot", (FIX / f"{stem}_grf.mot").read_bytes()),
             "external_loads": ("loads.xml", (FIX / f"{stem}_external_loads.xml").read_bytes())}
@@ -81,19 +85,24 @@ def test_c3d_options_subject_csv_and_sto(client, c3d_bytes):
     assert t.labels == tuple(f"{j}_moment" for j in JOINTS) and t.time_s.size == 315
 
 
-def test_opensim_upload_equals_opensim(client):
-    r = client.post(URL, files=_opensim_files(), data={"options": json.dumps({"filter_cutoff_hz": 0})})
+@pytest.mark.parametrize("stem", ["biped_spline_knee", "gait10dof18musc"])
+def test_opensim_upload_equals_opensim(client, stem):
+    """Our planar biped and OpenSim's own gait10dof18musc (OpenSim 3 format, its test's ExternalLoads layout)."""
+    r = client.post(URL, files=_opensim_files(stem), data={"options": json.dumps({"filter_cutoff_hz": 0})})
     assert r.status_code == 200, r.text
     d = r.json()
-    ref = read_storage(FIX / "biped_spline_knee_id.sto")
+    ref = read_storage(FIX / f"{stem}_id.sto")
     for lab, vals in d["generalized_forces"].items():
         assert np.sqrt(np.mean((np.array(vals) - ref.column(lab)) ** 2)) <= 0.01, lab
     assert d["joint_mapping"]["right_knee"] == "−knee_angle_r" and d["source"] == "opensim"
-    np.testing.assert_allclose(d["joints"]["right_knee"]["moment_N_m"], -ref.column("knee_angle_r_moment"), atol=1e-6)
-    sto = client.post(URL + "?format=sto", files=_opensim_files(), data={"options": '{"filter_cutoff_hz": 0}'})
+    # gait10dof18musc: OpenSim 4.6 upgrades an OpenSim 3 file with its joint locations and inertias rounded to six
+    # significant digits (−0.103175206 → −0.103175); we read the file's digits (test_opensim_parity: 7e-5 N·m RMS)
+    atol = 1e-4 if stem == "gait10dof18musc" else 1e-6
+    np.testing.assert_allclose(d["joints"]["right_knee"]["moment_N_m"], -ref.column("knee_angle_r_moment"), atol=atol)
+    sto = client.post(URL + "?format=sto", files=_opensim_files(stem), data={"options": '{"filter_cutoff_hz": 0}'})
     back = parse_storage(sto.text, "id.sto")
     assert set(back.labels) == set(ref.labels)
-    np.testing.assert_allclose(back.column("hip_flexion_l_moment"), ref.column("hip_flexion_l_moment"), atol=1e-6)
+    np.testing.assert_allclose(back.column("hip_flexion_l_moment"), ref.column("hip_flexion_l_moment"), atol=atol)
 
 
 def test_json_trial(client, ref_data):

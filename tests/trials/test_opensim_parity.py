@@ -1,6 +1,13 @@
 """OpenSim parity: our inverse dynamics of OpenSim's own files equals OpenSim 4.6's InverseDynamicsTool (fixtures in
 ``opensim_fixtures/``, made by ``bench/make_opensim_fixtures.py``) to ≤ 0.01 N·m RMS — including a CustomJoint knee
-whose translations are SimmSplines of the knee angle, which only the driven-joint method reproduces."""
+whose translations are SimmSplines of the knee angle, which only the driven-joint method reproduces — and OpenSim's
+own planar gait model (``gait10dof18musc``, from opensim-core's tests: OpenSim 3 format, the Yamaguchi–Zajac knee's
+splines inside MultiplierFunctions, talus/calcaneus/toes welded, a lumbar joint) with that test's ExternalLoads file.
+Measured (max RMS over the coordinates): leg_pin 3.1e-9, biped 3.4e-9, gait10dof18musc 7.1e-5 N·m (pelvis_tilt;
+knees 4e-6). The last is OpenSim's, not ours: OpenSim 4.6 upgrades an OpenSim 3 file with its joint locations and
+inertias rounded to six significant digits (the back joint at −0.103175206 m becomes −0.103175, the pelvis's Izz
+0.058707499355607 becomes 0.0587075 — visible in the model it prints back); we read the file's own digits, and our
+reading of OpenSim's printed upgrade equals its tool's moments to 3e-9 (checked 2026-12-22 with the bench's opensim)."""
 
 from __future__ import annotations
 
@@ -22,11 +29,13 @@ from gaitdyn.io.functions import Constant
 from gaitdyn.trials import opensim_inverse_dynamics
 
 FIX = Path(__file__).resolve().parent / "opensim_fixtures"
-CASES = ("leg_pin", "biped_spline_knee")
+CASES = ("leg_pin", "biped_spline_knee", "gait10dof18musc")
+#: the model file of each case when it is not ``<stem>.osim``: OpenSim's own model keeps its distributed name
+MODEL_FILE = {"gait10dof18musc": "gait10dof18musc_subject01.osim"}
 
 
 def _files(stem):
-    return (read_osim(FIX / f"{stem}.osim"), read_storage(FIX / f"{stem}_coordinates.mot"),
+    return (read_osim(FIX / MODEL_FILE.get(stem, f"{stem}.osim")), read_storage(FIX / f"{stem}_coordinates.mot"),
             read_storage(FIX / f"{stem}_grf.mot"), read_external_loads(FIX / f"{stem}_external_loads.xml"),
             read_storage(FIX / f"{stem}_id.sto"))
 
