@@ -154,7 +154,7 @@ class Stance(_Resource):
 
         ``subject``: height_m [m], mass_kg [kg] (default 1.80 m, 80 kg) or a preset with overrides; ``gait``:
         ``{"preset": "slow"|"natural"|"fast"}`` or cadence_steps_per_min [steps/min] + step_length_m [m];
-        ``integrator``: ``{"method": "taylor2"|"rk4"|"dop853", "dt_s": ...}``; ``samples`` over the step
+        ``integrator``: ``{"method": "taylor2"|"rk4"|"dop853"|"energy", "dt_s": ...}``; ``samples`` over the step
         (5–55 % of the gait cycle); ``compare_to_normative``: RMS differences against normative data;
         ``normative``: a band of your own for :meth:`simulate_svg` (``source``, ``gait_cycle_percent`` and any of
         ``grf_vertical_percent_bw``, ``grf_fore_aft_percent_bw``, ``hip_moment_N_m_per_kg`` as ``{"mean", "sd"}``).

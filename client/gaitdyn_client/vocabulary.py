@@ -13,7 +13,7 @@ __all__ = ["StanceModel", "SubjectPreset", "WalkingPreset", "IntegratorMethod", 
 StanceModel = Literal["ip", "hat"]
 SubjectPreset = Literal["winter", "farrell"]
 WalkingPreset = Literal["slow", "natural", "fast"]
-IntegratorMethod = Literal["taylor2", "rk4", "dop853"]
+IntegratorMethod = Literal["taylor2", "rk4", "dop853", "energy"]
 OrthosisMethod = Literal["dynamic", "farrell"]
 DoubleSupportRule = Literal["smooth_transition", "min_torque", "measured"]
 #: trials: low-pass the plates' GRF at the kinematics' cut-off ("matched") or keep them raw

@@ -35,6 +35,7 @@ CATALOGUE = [
     ("incomplete explicit gait", STANCE, {"gait": {"step_length_m": 0.7}}, 422, "gait.cadence_steps_per_min",
      "missing"),                                       # the branch the caller meant (issue 16), not gait.preset
     ("dt for dop853", STANCE, {"integrator": {"method": "dop853", "dt_s": 0.001}}, 422, "integrator", "value_error"),
+    ("dt for energy", STANCE, {"integrator": {"method": "energy", "dt_s": 0.001}}, 422, "integrator", "value_error"),
     ("zero cadence", ORTHO, {"cadence_cycles_per_min": 0}, 422, "cadence_cycles_per_min", "greater_than_equal"),
     ("too many samples", STANCE, {"samples": 100000}, 422, "samples", "less_than_equal"),
     ("huge array", ORTHO, {"kinematics": {"hip_flexion_deg": [0.0] * 5000, "knee_flexion_deg": [0.0] * 5000}}, 422,

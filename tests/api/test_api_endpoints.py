@@ -58,6 +58,26 @@ def test_stance_values_equal_the_core(client):
     assert d["inputs"]["software_version"] and d["checks"]["rnea_hip_moment_residual_N_m"] < 1e-9
 
 
+@pytest.mark.parametrize("model", ["ip", "hat"])
+def test_stance_energy_method_equals_the_reference_integrator(client, model):
+    """``integrator.method = "energy"`` (the θ-domain solution, no time integration) over HTTP: the core's energy
+    step to the last bit, and the default dop853 step to dop853's own tolerance, with fewer ABA calls."""
+    body = {"model": model, "gait": {"preset": "natural"}, "samples": 41}
+    ref = client.post("/v1/stance/simulations", json=body).json()
+    r = client.post("/v1/stance/simulations", json={**body, "integrator": {"method": "energy"}})
+    assert r.status_code == 200, r.text
+    d = r.json()
+    assert d["inputs"]["integrator"] == {"method": "energy", "dt_s": None}
+    core = simulate_step(model, gait="natural", integrator="energy", samples=41)
+    np.testing.assert_allclose(d["curves"]["grf_y_N"], core.grf_xy[:, 1], rtol=1e-12)
+    for key in ("theta_rad", "theta_dot_rad_per_s", "grf_x_N", "grf_y_N", "hip_moment_N_m"):
+        a, b = np.array(d["curves"][key]), np.array(ref["curves"][key])
+        np.testing.assert_allclose(a, b, rtol=0, atol=1e-7 * max(1.0, float(np.max(np.abs(b)))), err_msg=key)
+    assert d["summary"]["aba_calls"] < ref["summary"]["aba_calls"] and d["summary"]["integrations"] == 0
+    assert d["summary"]["initial_angular_velocity_rad_per_s"] == pytest.approx(
+        ref["summary"]["initial_angular_velocity_rad_per_s"], rel=1e-8)
+
+
 def test_stance_defaults_normative_and_csv(client):
     r = client.post("/v1/stance/simulations", json={"compare_to_normative": True})
     d = r.json()

@@ -72,7 +72,7 @@ def _stance_cost(case) -> float:
     c = COST_PER
     cost = c["stance_base_s"] + c["stance_sample_s"] * case.samples
     integrator = getattr(case, "integrator", None)
-    if integrator is not None and integrator.method != "dop853":
+    if integrator is not None and integrator.method in ("taylor2", "rk4"):     # fixed steps: cost ∝ 1/dt
         cadence = getattr(case.gait, "cadence_steps_per_min", None) or 60.0     # presets: at most a 1 s step
         dt = integrator.dt_s or 1e-3
         cost += c["stance_fixed_step_s"] * (60.0 / cadence) / dt

@@ -15,7 +15,7 @@ of a 4096-interval table for the HAT natural step), and ω at any time comes fro
 Against the reference integrator (``dop853`` with its shooting) the curves agree to the DOP853 tolerances (~1e-9
 relative; ``tests/stance/test_energy.py``). The cost is the profile's 89 right-hand sides (178 ABA calls) instead of
 the profile plus four shooting integrations (767 ABA calls for the HAT natural step), i.e. no per-step Python of a
-time integrator. It is a library option: the service's schema lists the paper's and reference integrators only.
+time integrator. The service takes it as `integrator.method = "energy"`; dop853 stays the default (golden outputs).
 """
 
 from __future__ import annotations

@@ -8,6 +8,9 @@
 ``dop853``   scipy's adaptive 8(5,3) Dormand–Prince with dense output and a terminal event at θ = θ_end
              (rtol 1e-10 by default): the default. Run by :mod:`.dop853`, scipy's algorithm on Python floats
              (bit-equal to ``solve_ivp(method="DOP853")``, without its per-step array overhead).
+``energy``   no time integration: the θ-domain solution of the one-degree-of-freedom arc (:mod:`.energy`), exact
+             for both stance models up to quadrature (~1e-13 s); equal to dop853 to dop853's own tolerance and
+             2–3× faster. A step method, not an arc integrator: :func:`integrate_arc` runs the other three.
 
 Fixed-step results are made continuous with cubic Hermite interpolation (θ with θ̇, θ̇ with θ̈), which is also
 how the arc's end is located inside the last step. A pendulum that turns back before θ_end (θ̇ changes sign)
@@ -27,13 +30,19 @@ from scipy.optimize import brentq
 from .dop853 import dop853
 from .dynamics import StanceDynamics
 
-__all__ = ["Arc", "integrate_arc", "IntegratorMethod", "METHODS", "DEFAULT_METHOD", "DEFAULT_DT_S", "DT_RANGE_S"]
+__all__ = ["Arc", "integrate_arc", "IntegratorMethod", "METHODS", "ADAPTIVE_METHODS", "DEFAULT_METHOD", "DEFAULT_DT_S",
+           "DT_RANGE_S"]
 
-IntegratorMethod = Literal["taylor2", "rk4", "dop853"]
+#: The stance step's methods: the paper's (taylor2), the reference ones (rk4, dop853) and the θ-domain solution.
+IntegratorMethod = Literal["taylor2", "rk4", "dop853", "energy"]
 METHODS: tuple[str, ...] = get_args(IntegratorMethod)
+#: The default stays dop853: switching it to ``energy`` would move every default stance output by ~1e-9 relative
+#: (the golden outputs hold to 1e-12) — ``energy`` is the fast path a caller asks for.
 DEFAULT_METHOD = "dop853"
-#: Default fixed step [s] of each method (None: adaptive, the step may not be given).
-DEFAULT_DT_S = {"taylor2": 1e-3, "rk4": 1e-3, "dop853": None}
+#: Default fixed step [s] of each method (None: the method chooses, the step may not be given).
+DEFAULT_DT_S = {"taylor2": 1e-3, "rk4": 1e-3, "dop853": None, "energy": None}
+#: The methods that choose their own steps (``dt_s`` refused).
+ADAPTIVE_METHODS: tuple[str, ...] = tuple(m for m in METHODS if DEFAULT_DT_S[m] is None)
 #: Accepted fixed step [s]: with the stance samples bound it keeps every request inside its CPU budget.
 DT_RANGE_S = (1e-4, 1e-2)
 DOP853_RTOL = 1e-10          # IP energy drift stays ~1e-11; the shooting absorbs the integrator's own error

@@ -27,7 +27,7 @@ from ..dynamics import (
 from ..errors import InfeasibleGait, InvalidInput, NumericalFailure
 from .dynamics import StanceDynamics
 from .energy import energy_arc
-from .integrators import DEFAULT_DT_S, DEFAULT_METHOD, DT_RANGE_S, METHODS
+from .integrators import ADAPTIVE_METHODS, DEFAULT_DT_S, DEFAULT_METHOD, DT_RANGE_S, METHODS
 from .presets import DEFAULT_PRESET, Gait, resolve_gait
 from .shooting import initial_angle, shoot
 
@@ -189,15 +189,12 @@ def simulate_step(model: str = DEFAULT_STANCE_MODEL, subject: Subject | None = N
         peak_hip_moment_N_m=float(np.max(np.abs(out["M"]))), aba_calls=shoot_aba + sd.aba_calls, integrations=n_int)
     checks = _checks(out, sd.hat, float(abs(theta[-1] + theta0)), float(abs(arc.t_end - T)))
     pct = 100.0 * t / T
-    return StepResult(True, 0, arc.message, model, g, integrator, None if integrator in ("dop853", "energy") else dt, subject,
+    return StepResult(True, 0, arc.message, model, g, integrator, None if integrator in ADAPTIVE_METHODS else dt, subject,
                       mass, grav, t, pct, 5.0 + 0.5 * pct, theta, omega, out["alpha"], out["hip_p"], out["hip_v"],
                       out["com_p"], out["com_v"], out["grf"], out["grav"], out["cent"], out["musc"], out["M"],
                       summary, checks)
 
 
-#: Integrators the library accepts: the service's (``METHODS``: the paper's and the reference ones) and ``energy``, the
-#: θ-domain solution (:mod:`.energy`), which needs no shooting.
-LIBRARY_METHODS: tuple[str, ...] = METHODS + ("energy",)
 
 #: Shootings kept per (model, subject, gait, integrator, dt): a repeated set-up (a preset asked for again, the same
 #: patient with other output options) reuses its arc and pays only the per-sample outputs.
@@ -225,10 +222,10 @@ def _checked_options(model: str, integrator: str, dt_s: float | None, samples: i
     if model not in STANCE_MODEL_NAMES:
         raise InvalidInput("model", f"unknown stance model {model!r}: stance simulation is defined for the IP and HAT "
                                     f"models; allowed: {', '.join(STANCE_MODEL_NAMES)}")
-    if integrator not in LIBRARY_METHODS:
+    if integrator not in METHODS:
         raise InvalidInput("integrator.method",
-                           f"unknown integrator {integrator!r}; allowed: {', '.join(LIBRARY_METHODS)}")
-    if integrator in ("dop853", "energy") and dt_s is not None:
+                           f"unknown integrator {integrator!r}; allowed: {', '.join(METHODS)}")
+    if integrator in ADAPTIVE_METHODS and dt_s is not None:
         raise InfeasibleGait("integrator.dt_s", dt_s, f"{integrator} chooses its own steps",
                              f"omit dt_s for {integrator}")
     if integrator == "energy":

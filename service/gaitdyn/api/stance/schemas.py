@@ -6,7 +6,7 @@ from typing import Annotated
 
 from pydantic import ConfigDict, Field, model_validator
 
-from ...stance.integrators import DEFAULT_DT_S, DEFAULT_METHOD, DT_RANGE_S, IntegratorMethod
+from ...stance.integrators import ADAPTIVE_METHODS, DEFAULT_DT_S, DEFAULT_METHOD, DT_RANGE_S, IntegratorMethod
 from ...stance.presets import CADENCE_RANGE, DEFAULT_PRESET, STEP_LENGTH_RANGE, GaitPreset
 from ...stance.simulate import DEFAULT_SAMPLES, DEFAULT_STANCE_MODEL, SERVICE_SAMPLES_RANGE, StanceModelName
 from ..common import Finite, RequestModel, ResponseModel, SubjectIn
@@ -36,14 +36,18 @@ GaitIn = GaitPresetIn | GaitExplicitIn
 class IntegratorIn(RequestModel):
     method: IntegratorMethod = Field(DEFAULT_METHOD, description="taylor2: the paper's 2nd-order Taylor expansion; "
                                                                  "rk4: fixed-step Runge-Kutta; dop853: adaptive "
-                                                                 "(scipy's DOP853) with an event at θ = −θ0")
+                                                                 "(scipy's DOP853) with an event at θ = −θ0, the "
+                                                                 "default; energy: no time integration, the arc's "
+                                                                 "exact θ-domain solution (equal to dop853 to ~1e-9 "
+                                                                 "relative, 2-3x faster)")
     dt_s: Finite(ge=DT_RANGE_S[0], le=DT_RANGE_S[1]) | None = Field(
-        None, description=f"fixed step [s] for taylor2/rk4 (default {DEFAULT_DT_S['rk4']:g}); omit for dop853")
+        None, description=f"fixed step [s] for taylor2/rk4 (default {DEFAULT_DT_S['rk4']:g}); omit for dop853 "
+                          "and energy")
 
     @model_validator(mode="after")
     def _dt(self):
-        if self.method == "dop853" and self.dt_s is not None:
-            raise ValueError("dop853 chooses its own steps: omit dt_s")
+        if self.method in ADAPTIVE_METHODS and self.dt_s is not None:
+            raise ValueError(f"{self.method} chooses its own steps: omit dt_s")
         return self
 
 
@@ -134,7 +138,8 @@ class StanceSummary(ResponseModel):
     peak_hip_moment_N_m: float = Field(description="max |M| [N·m] (0 for the IP)")
     aba_calls: int = Field(description="forward-dynamics (Pinocchio ABA) evaluations: the shooting's (counted even "
                                        "when its result was reused) plus the outputs'")
-    integrations: int = Field(description="arc integrations the shooting for θ̇0 needed (0 when reused)")
+    integrations: int = Field(description="arc integrations the shooting for θ̇0 needed (0 when reused, and for "
+                                          "the energy method, which integrates nothing in time)")
 
 
 class StanceCurves(ResponseModel):
@@ -184,7 +189,7 @@ class ResolvedInputs(ResponseModel):
     subject: dict = Field(description="the subject with its defaults filled in (preset, height_m, mass_kg, …)")
     gait: dict = Field(description="the gait used: preset (or null), cadence_steps_per_min, step_length_m, "
                                    "step_time_s")
-    integrator: dict = Field(description="method and dt_s (null for dop853)")
+    integrator: dict = Field(description="method and dt_s (null for dop853 and energy)")
     samples: int = Field(description="output samples over the step")
     software_version: str = Field(description="the gaitdyn version that computed this")
 
