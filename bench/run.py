@@ -56,7 +56,7 @@ def core() -> dict:
         simulate_step("hat")
     t_step = best(cold, repeat=40)
 
-    def cold_energy():                           # the θ-domain solution (library integrator="energy"): no shooting
+    def cold_energy():                           # the θ-domain solution (integrator="energy"): no shooting
         _shot.cache_clear()
         simulate_step("hat", integrator="energy")
     out["stance_hat_step_energy_ms"] = best(cold_energy, repeat=40) * 1e3

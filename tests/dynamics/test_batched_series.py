@@ -98,3 +98,54 @@ def test_grf_by_cause_series_with_the_callers_crba_and_bias_is_bit_equal():
     for x, y in ((a.total, b.total), (a.gravity, b.gravity), (a.velocity, b.velocity), (a.a, b.a),
                  (a.joints["hip"], b.joints["hip"])):
         assert np.array_equal(x, y)
+
+
+@pytest.mark.parametrize("name", ["ip", "hat", "biped7"])
+def test_batched_aba_and_mass_matrix_equal_the_per_sample_calls(name):
+    """``aba_batch`` equals ``pin.aba`` sample by sample and ``mass_matrix_batch``'s RNEA columns ``pin.crba`` (upper
+    triangle mirrored) and ``computeGeneralizedGravity``, to round-off (abaInParallel runs its own ABA variant: not
+    bit-equal to ``pin.aba``, measured within ~1e-15 relative)."""
+    import pinocchio as pin
+
+    from gaitdyn.dynamics.inverse import aba_batch, mass_matrix_batch
+    gm = load_model(name, Subject(height_m=1.7, mass_kg=66))
+    q, v, tau = _random_trajectory(gm, 29, 21)
+    data = gm.data()
+    a = aba_batch(gm.model, q, v, tau)
+    M, G = mass_matrix_batch(gm.model, q)
+    for i in range(len(q)):
+        ai = pin.aba(gm.model, data, q[i], v[i], tau[i])
+        np.testing.assert_allclose(a[i], ai, rtol=0, atol=1e-12 * max(1.0, float(np.max(np.abs(ai)))))
+        ref = pin.crba(gm.model, data, q[i]).copy()
+        ref = np.triu(ref) + np.triu(ref, 1).T
+        np.testing.assert_allclose(M[i], ref, rtol=0, atol=1e-12 * np.max(np.abs(ref)))
+        g = pin.computeGeneralizedGravity(gm.model, data, q[i])
+        np.testing.assert_allclose(G[i], g, rtol=0, atol=1e-12 * np.max(np.abs(g)))
+
+
+@pytest.mark.parametrize("name", ["ip", "hat"])
+def test_stance_terms_series_equal_the_per_sample_route(name):
+    """The stance outputs' batched α, τ_hip, M and h against CRBA + bias + ABA at each sample (the route the
+    integrators' right-hand side takes), to round-off; one ABA call counted per sample."""
+    import pinocchio as pin
+
+    from gaitdyn.stance.dynamics import StanceDynamics
+    gm = load_model(name, Subject())
+    sd = StanceDynamics(gm)
+    theta, omega = np.linspace(0.35, -0.35, 41), np.linspace(-1.4, -2.1, 41)
+    alpha, tau_hip, M, h = sd.terms_series(theta, omega)
+    assert sd.aba_calls == 41
+    data = gm.data()
+    for i, (th, om) in enumerate(zip(theta, omega, strict=True)):
+        q, v = th * sd.d, om * sd.d
+        Mi = pin.crba(gm.model, data, q).copy()
+        hi = pin.nonLinearEffects(gm.model, data, q, v).copy()
+        tau = np.zeros(gm.nv)
+        if sd.hat:
+            tau[1] = (Mi[0, 1] - Mi[1, 1]) * (-hi[0] / (Mi[0, 0] - Mi[0, 1])) + hi[1]
+        a = pin.aba(gm.model, data, q, v, tau)[0]
+        assert alpha[i] == pytest.approx(a, rel=1e-13, abs=1e-13)
+        assert tau_hip[i] == pytest.approx(tau[-1] if sd.hat else 0.0, rel=1e-13, abs=1e-12)
+        np.testing.assert_allclose(h[i], hi, rtol=1e-13, atol=1e-12)
+        np.testing.assert_allclose(np.triu(M[i]), np.triu(Mi), rtol=1e-13, atol=1e-13)
+        assert sd.alpha(th, om) == pytest.approx(alpha[i], rel=1e-13, abs=1e-13)   # the integrators' route

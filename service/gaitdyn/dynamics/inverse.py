@@ -25,7 +25,7 @@ from ..errors import InvalidInput, NumericalFailure
 from .loading import GaitModel
 
 __all__ = ["floating_base_motion", "inverse_dynamics", "InverseDynamics", "segment_angle", "rnea_batch",
-           "planar_chain", "generalized_external_forces", "PlanarJoint", "planar_points", "planar_velocities"]
+           "aba_batch", "mass_matrix_batch", "planar_chain", "generalized_external_forces", "PlanarJoint", "planar_points", "planar_velocities"]
 
 
 def segment_angle(low_xy: np.ndarray, high_xy: np.ndarray) -> np.ndarray:
@@ -227,11 +227,9 @@ def _thread_data(model: pin.Model) -> pin.Data:
 _POOLS = threading.local()          # a pin.ModelPool (its own Data) per model and thread: never shared across threads
 
 
-def rnea_batch(model: pin.Model, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> np.ndarray:
-    """RNEA (no external forces) at every row of q (n, nq), v and a (n, nv) in one C++ loop
-    (``pin.rneaInParallel`` on one thread, same kernel as ``pin.rnea``); returns (n, nv). The ``pin.ModelPool`` (a copy
-    of the model) is kept per model and thread, so the model must not change after its first call — gaitdyn's models
-    are read-only once built (``gaitdyn.dynamics.loading``)."""
+def _pool(model: pin.Model):
+    """This thread's ``pin.ModelPool`` (a copy of the model with its own Data) for ``model``: the model must not
+    change after its first batched call — gaitdyn's models are read-only once built (``gaitdyn.dynamics.loading``)."""
     pools = getattr(_POOLS, "by_model", None)
     if pools is None:
         pools = _POOLS.by_model = {}
@@ -240,11 +238,49 @@ def rnea_batch(model: pin.Model, q: np.ndarray, v: np.ndarray, a: np.ndarray) ->
         if len(pools) > 64:
             pools.clear()
         entry = pools[id(model)] = (model, pin.ModelPool(model, 1))
+    return entry[1]
+
+
+def _rows(model: pin.Model, out, n: int) -> np.ndarray:
+    """(nv, n) from a batched call ((nv,) when n = 1) → (n, nv), C-ordered."""
+    return np.ascontiguousarray(np.asarray(out).reshape(model.nv, n).T)
+
+
+def rnea_batch(model: pin.Model, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> np.ndarray:
+    """RNEA (no external forces) at every row of q (n, nq), v and a (n, nv) in one C++ loop
+    (``pin.rneaInParallel`` on one thread, same kernel as ``pin.rnea``); returns (n, nv). The ``pin.ModelPool`` (a copy
+    of the model) is kept per model and thread (:func:`_pool`)."""
+    pool = _pool(model)
     if q.shape[0] == 0:
         return np.zeros((0, model.nv))
     Q, V, A = (np.asfortranarray(x.T) for x in (q, v, a))
-    tau = np.asarray(pin.rneaInParallel(1, entry[1], Q, V, A)).reshape(model.nv, q.shape[0])  # (nv,) when n = 1
-    return np.ascontiguousarray(tau.T)
+    return _rows(model, pin.rneaInParallel(1, pool, Q, V, A), q.shape[0])
+
+
+def aba_batch(model: pin.Model, q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> np.ndarray:
+    """Forward dynamics (ABA, no external forces) at every row of q (n, nq), v and tau (n, nv) in one C++ loop
+    (``pin.abaInParallel`` on one thread; equal to ``pin.aba`` to round-off, not bit for bit: its own ABA variant);
+    returns the accelerations (n, nv)."""
+    pool = _pool(model)
+    if q.shape[0] == 0:
+        return np.zeros((0, model.nv))
+    Q, V, T = (np.asfortranarray(x.T) for x in (q, v, tau))
+    return _rows(model, pin.abaInParallel(1, pool, Q, V, T), q.shape[0])
+
+
+def mass_matrix_batch(model: pin.Model, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The joint-space inertia M(q) (n, nv, nv) and the generalised gravity G(q) (n, nv) at every row of q, from
+    nv + 1 batched RNEA sweeps: G = RNEA(q, 0, 0) and column j of M = RNEA(q, 0, e_j) − G (RNEA is affine in a at
+    zero velocity). Both triangles are filled; equal to ``pin.crba`` to round-off (tests/dynamics/test_batched_series.py)."""
+    n, nv = q.shape[0], model.nv
+    zero = np.zeros((n, nv))
+    G = rnea_batch(model, q, zero, zero)
+    M = np.empty((n, nv, nv))
+    for j in range(nv):
+        e = np.zeros((n, nv))
+        e[:, j] = 1.0
+        M[:, :, j] = rnea_batch(model, q, zero, e) - G
+    return M, G
 
 
 @dataclass(frozen=True)

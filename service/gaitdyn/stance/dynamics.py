@@ -23,6 +23,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..dynamics import GaitModel, Workspace
+from ..dynamics.inverse import aba_batch, mass_matrix_batch, rnea_batch
 
 __all__ = ["StanceDynamics"]
 
@@ -73,28 +74,27 @@ class StanceDynamics:
         self._set(theta, omega)
         return self._hip()
 
-    def accel(self, theta: float, omega: float) -> tuple[float, float]:
-        """(α = θ̈1 [rad/s²], τ_hip [N·m]) at (θ [rad], ω [rad/s]); α through Pinocchio ABA."""
-        self._set(theta, omega)
-        tau_hip = 0.0
+    def terms_series(self, theta: np.ndarray, omega: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray,
+                                                                           np.ndarray]:
+        """α, τ_hip and the M(q), h(q, v) they come from at every sample of an arc, (α (n,), τ_hip (n,), M (n, nv, nv), h (n, nv)), in batched C++
+        sweeps instead of three Pinocchio calls per sample: M from RNEA columns (:func:`mass_matrix_batch`, equal to
+        CRBA to round-off), h = RNEA(q, v, 0), τ_hip by :meth:`hip_torque`'s expression, α = ABA(q, v, [0, τ_hip])
+        (``abaInParallel``: ``pin.aba`` to round-off). Counts one ABA call per sample. The
+        per-sample outputs of a step (``simulate._outputs``) use it; the integrators keep :meth:`alpha`."""
+        model, n = self.gm.model, theta.shape[0]
+        Q, V = theta[:, None] * self.d, omega[:, None] * self.d
+        M, _ = mass_matrix_batch(model, Q)
+        h = rnea_batch(model, Q, V, np.zeros((n, model.nv)))
+        tau = np.zeros((n, model.nv))
         if self.hat:
-            tau_hip = self._tau[1] = self._hip()
-        self.ws.aba_calls += 1
-        return float(self._aba(self._q, self._v, self._tau)[0]), tau_hip
-
-    def terms(self, theta: float, omega: float) -> tuple[float, float, np.ndarray, np.ndarray]:
-        """:meth:`accel` plus the CRBA (upper triangle) and bias it used, for the HAT's per-sample outputs."""
-        self._set(theta, omega)
-        M = self._crba(self._q)
-        h = self._nle(self._q, self._v)
-        m01 = M[0, 1]
-        tau_hip = self._tau[1] = float((m01 - M[1, 1]) * (-h[0] / (M[0, 0] - m01)) + h[1])
-        self.ws.aba_calls += 1
-        return float(self._aba(self._q, self._v, self._tau)[0]), tau_hip, M, h
+            m01 = M[:, 0, 1]
+            tau[:, 1] = (m01 - M[:, 1, 1]) * (-h[:, 0] / (M[:, 0, 0] - m01)) + h[:, 1]
+        self.ws.aba_calls += n
+        return aba_batch(model, Q, V, tau)[:, 0], tau[:, -1] if self.hat else np.zeros(n), M, h
 
     def alpha(self, theta: float, omega: float) -> float:
-        """θ̈1 [rad/s²] at (θ [rad], ω [rad/s]): :meth:`accel` inlined, operation for operation (the integrators'
-        right-hand side)."""
+        """θ̈1 [rad/s²] at (θ [rad], ω [rad/s]): τ_hip by :meth:`hip_torque`'s expression, then ABA, inlined on the
+        preallocated vectors (the integrators' right-hand side)."""
         q, v, tau = self._q, self._v, self._tau
         q[0], v[0] = theta, omega
         if self.hat:

@@ -269,21 +269,12 @@ def _outputs(sd: StanceDynamics, theta: np.ndarray, omega: np.ndarray) -> dict:
     """Every per-sample quantity at the resampled states (θ, θ̇) of the arc (module docstring), through the
     ``gaitdyn.dynamics`` series helpers; arrays of shape (n,) or (n, 2)."""
     gm = sd.gm
-    terms = None
-    if sd.hat:                                        # α, τ_hip and the CRBA/bias they came from, per sample
-        terms = [sd.terms(th, om) for th, om in zip(theta.tolist(), omega.tolist(), strict=True)]
-        alpha, tau_hip = np.array([x[0] for x in terms]), np.array([x[1] for x in terms])
-    else:
-        accel = np.array([sd.accel(th, om) for th, om in zip(theta, omega, strict=True)]).reshape(-1, 2)
-        alpha, tau_hip = accel[:, 0], accel[:, 1]
+    alpha, tau_hip, M, h = sd.terms_series(theta, omega)   # α, τ_hip and the M, bias they came from (batched)
     Q, V, A = theta[:, None] * sd.d, omega[:, None] * sd.d, alpha[:, None] * sd.d
     TAU = np.zeros((len(theta), gm.nv))
     if sd.hat:
         TAU[:, -1] = tau_hip
-        split = grf_by_cause_series(gm, Q, V, TAU, crba_upper=np.array([x[2] for x in terms]),
-                                    bias=np.array([x[3] for x in terms]))
-    else:
-        split = grf_by_cause_series(gm, Q, V, TAU)
+    split = grf_by_cause_series(gm, Q, V, TAU, crba_upper=M, bias=h)
     inverse = root_wrench_series(gm, Q, V, A)        # inverse dynamics check of the simulated motion, GRF route 3
     hip_p, hip_v = frame_kinematics_series(gm, "hip_center", Q, V)
     com = com_series(gm, Q, V)
