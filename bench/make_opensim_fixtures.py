@@ -7,7 +7,7 @@ Two planar models built through OpenSim's API and printed to ``.osim``, and Open
 - ``biped_spline_knee.osim``: ground → pelvis by a PlanarJoint; each side a PinJoint hip, a **CustomJoint knee**
   whose rotation is the knee angle and whose x and y translations are **SimmSplines of the knee angle** (the
   shape of gait2392's knee, in metres), a PinJoint ankle and a WeldJoint toe block; one ExternalForce per foot.
-- ``gait10dof18musc_subject01.osim`` (committed, not generated: see the folder's README): opensim-core's planar
+- ``gait10dof18musc.osim`` (committed, not generated: see the folder's README): opensim-core's planar
   10-dof gait model in the OpenSim 3 format, with that test's own ExternalLoads layout.
 
 Motions are smooth sums of sines sampled at 100 Hz (``*_coordinates.mot``, degrees), loads are smooth forces with a
@@ -170,7 +170,8 @@ def gait10dof():
     knee angle, a CustomJoint pelvis with a constant z offset), muscles and display data removed (README), read as
     it is — not printed by OpenSim 4.6. Loads through that test's own ExternalLoads file (forces on ``calcn_r`` and
     ``calcn_l``, columns ``ground_force_v*``/``1_ground_force_v*``, 3.x ``<datafile>``)."""
-    m = osim.Model(str(OUT / "gait10dof18musc_subject01.osim"))
+    m = osim.Model(str(OUT / "gait10dof18musc.osim"))
+    m.setName("gait10dof18musc")                     # the file's stem (its own name is walk_subject01); not printed
     m.initSystem()
     coords = [m.getCoordinateSet().get(i).getName() for i in range(m.getCoordinateSet().getSize())]
     t = np.arange(0, DURATION + 1e-9, 1 / RATE)
@@ -257,9 +258,10 @@ def external_loads(path: Path, grf_path: Path, loads: dict):
 
 def run(case):
     m, coords, t, motion, rot, loads, grf = case()
-    stem = "gait10dof18musc" if loads is None else m.getName()
-    osim_path = OUT / (f"{stem}.osim" if loads is not None else "gait10dof18musc_subject01.osim")
-    if loads is not None:                           # our models: OpenSim's print; the CMC model stays as it is
+    stem = m.getName()
+    committed = loads is None                       # OpenSim's own model and loads file: kept as they are
+    osim_path = OUT / f"{stem}.osim"
+    if not committed:                               # our models: OpenSim's print
         m.printToXML(str(osim_path))
     if stem == "biped_spline_knee":                 # PinJoint knees → CustomJoints, then OpenSim's own print
         osim_path.write_text(to_custom_knees(osim_path.read_text()))
@@ -268,7 +270,7 @@ def run(case):
     write_mot(coords_path, t, motion, True)
     write_mot(grf_path, t, grf, False)
     xml = OUT / f"{stem}_external_loads.xml"
-    if loads is None:
+    if committed:
         xml.write_text(GAIT10DOF_LOADS)
     else:
         external_loads(xml, grf_path, loads)

@@ -36,12 +36,6 @@ from gaitdyn.io import read_external_loads, read_osim, read_storage  # noqa: E40
 from gaitdyn.trials import opensim_inverse_dynamics  # noqa: E402
 
 FIX = Path(__file__).resolve().parents[1] / "tests" / "trials" / "opensim_fixtures"
-#: the model file of a trial when it is not ``<stem>.osim`` (OpenSim's own model keeps its distributed name)
-MODEL_FILE = {"gait10dof18musc": "gait10dof18musc_subject01.osim"}
-
-
-def model_file(stem: str) -> str:
-    return MODEL_FILE.get(stem, f"{stem}.osim")
 
 
 @contextlib.contextmanager
@@ -61,7 +55,7 @@ def _quiet():
 
 
 def ours(folder: Path, stem: str):
-    m = read_osim(folder / model_file(stem))
+    m = read_osim(folder / f"{stem}.osim")
     r = opensim_inverse_dynamics(m, read_storage(folder / f"{stem}_coordinates.mot"),
                                  read_storage(folder / f"{stem}_grf.mot"),
                                  read_external_loads(folder / f"{stem}_external_loads.xml"))
@@ -72,7 +66,7 @@ def theirs(folder: Path, stem: str, out: Path):
     import opensim as osim
     with _quiet():
         tool = osim.InverseDynamicsTool()
-        model = osim.Model(str(folder / model_file(stem)))      # kept alive: the tool holds a bare pointer
+        model = osim.Model(str(folder / f"{stem}.osim"))        # kept alive: the tool holds a bare pointer
         tool.setModel(model)
         tool.setCoordinatesFileName(str(folder / f"{stem}_coordinates.mot"))
         tool.setExternalLoadsFileName(str(folder / f"{stem}_external_loads.xml"))
@@ -95,11 +89,11 @@ from pathlib import Path
 import gaitdyn
 from gaitdyn.io import read_external_loads, read_osim, read_storage
 from gaitdyn.trials import opensim_inverse_dynamics
-folder, stem, repeat, model_file = Path(sys.argv[2]), sys.argv[3], int(sys.argv[4]), sys.argv[5]
+folder, stem, repeat = Path(sys.argv[2]), sys.argv[3], int(sys.argv[4])
 times = []
 for _ in range(repeat):
     t0 = time.perf_counter()
-    m = read_osim(folder / model_file)
+    m = read_osim(folder / f"{stem}.osim")
     opensim_inverse_dynamics(m, read_storage(folder / f"{stem}_coordinates.mot"),
                              read_storage(folder / f"{stem}_grf.mot"),
                              read_external_loads(folder / f"{stem}_external_loads.xml"))
@@ -110,8 +104,7 @@ print(json.dumps({"best_s": min(times), "gaitdyn": gaitdyn.__file__}))
 
 def before(service_dir: Path, folder: Path, stem: str, repeat: int) -> float:
     """Best time of the gaitdyn in ``service_dir`` (a child process) on one trial, as :func:`ours` calls it."""
-    out = subprocess.run([sys.executable, "-c", _CHILD, str(service_dir), str(folder), stem, str(repeat),
-                          model_file(stem)],
+    out = subprocess.run([sys.executable, "-c", _CHILD, str(service_dir), str(folder), stem, str(repeat)],
                          check=True, capture_output=True, text=True)
     res = json.loads(out.stdout.strip().splitlines()[-1])
     if not res["gaitdyn"].startswith(str(service_dir)):

@@ -34,12 +34,8 @@ def c3d_bytes(ref_data):
     return (ref_data / C3D[0] / C3D[1]).read_bytes()
 
 
-MODEL_FILE = {"gait10dof18musc": "gait10dof18musc_subject01.osim"}      # OpenSim's own model keeps its name
-
-
 def _opensim_files(stem="biped_spline_knee"):
-    model = MODEL_FILE.get(stem, f"{stem}.osim")
-    return {"model": (model, (FIX / model).read_bytes()),
+    return {"model": (f"{stem}.osim", (FIX / f"{stem}.osim").read_bytes()),
             "coordinates": ("ik.mot", (FIX / f"{stem}_coordinates.mot").read_bytes()),
             "grf": ("grf.mot", (FIX / f"{stem}_grf.mot").read_bytes()),
             "external_loads": ("loads.xml", (FIX / f"{stem}_external_loads.xml").read_bytes())}

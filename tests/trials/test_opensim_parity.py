@@ -30,12 +30,10 @@ from gaitdyn.trials import opensim_inverse_dynamics
 
 FIX = Path(__file__).resolve().parent / "opensim_fixtures"
 CASES = ("leg_pin", "biped_spline_knee", "gait10dof18musc")
-#: the model file of each case when it is not ``<stem>.osim``: OpenSim's own model keeps its distributed name
-MODEL_FILE = {"gait10dof18musc": "gait10dof18musc_subject01.osim"}
 
 
 def _files(stem):
-    return (read_osim(FIX / MODEL_FILE.get(stem, f"{stem}.osim")), read_storage(FIX / f"{stem}_coordinates.mot"),
+    return (read_osim(FIX / f"{stem}.osim"), read_storage(FIX / f"{stem}_coordinates.mot"),
             read_storage(FIX / f"{stem}_grf.mot"), read_external_loads(FIX / f"{stem}_external_loads.xml"),
             read_storage(FIX / f"{stem}_id.sto"))
 

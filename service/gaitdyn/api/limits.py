@@ -9,6 +9,7 @@ from typing import Annotated, Any
 from pydantic import Discriminator, Field, Tag, TypeAdapter, create_model
 
 from ..grf.decomposition import SERVICE_MAX_SAMPLES as _GRF_MAX_SAMPLES
+from ..stance.integrators import ADAPTIVE_METHODS
 from ..stance.simulate import SERVICE_SAMPLES_RANGE as _STANCE_SAMPLES
 from .common import RequestModel, ResponseModel
 
@@ -72,7 +73,7 @@ def _stance_cost(case) -> float:
     c = COST_PER
     cost = c["stance_base_s"] + c["stance_sample_s"] * case.samples
     integrator = getattr(case, "integrator", None)
-    if integrator is not None and integrator.method in ("taylor2", "rk4"):     # fixed steps: cost ∝ 1/dt
+    if integrator is not None and integrator.method not in ADAPTIVE_METHODS:   # fixed steps: cost ∝ 1/dt
         cadence = getattr(case.gait, "cadence_steps_per_min", None) or 60.0     # presets: at most a 1 s step
         dt = integrator.dt_s or 1e-3
         cost += c["stance_fixed_step_s"] * (60.0 / cadence) / dt

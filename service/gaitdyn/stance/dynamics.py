@@ -76,11 +76,11 @@ class StanceDynamics:
 
     def terms_series(self, theta: np.ndarray, omega: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray,
                                                                            np.ndarray]:
-        """α, τ_hip and the M(q), h(q, v) they come from at every sample of an arc, (α (n,), τ_hip (n,), M (n, nv, nv), h (n, nv)), in batched C++
-        sweeps instead of three Pinocchio calls per sample: M from RNEA columns (:func:`mass_matrix_batch`, equal to
-        CRBA to round-off), h = RNEA(q, v, 0), τ_hip by :meth:`hip_torque`'s expression, α = ABA(q, v, [0, τ_hip])
-        (``abaInParallel``: ``pin.aba`` to round-off). Counts one ABA call per sample. The
-        per-sample outputs of a step (``simulate._outputs``) use it; the integrators keep :meth:`alpha`."""
+        """(α (n,), τ_hip (n,), M (n, nv, nv), h (n, nv)) at every sample of an arc, in batched C++ sweeps instead of
+        three Pinocchio calls per sample: M from RNEA columns (:func:`mass_matrix_batch`, equal to CRBA to
+        round-off), h = RNEA(q, v, 0), τ_hip by :meth:`hip_torque`'s expression, α = ABA(q, v, [0, τ_hip])
+        (``abaInParallel``: ``pin.aba`` to round-off). Counts one ABA call per sample. The per-sample outputs of a
+        step (``simulate._outputs``) use it; the integrators keep :meth:`alpha`."""
         model, n = self.gm.model, theta.shape[0]
         Q, V = theta[:, None] * self.d, omega[:, None] * self.d
         M, _ = mass_matrix_batch(model, Q)
