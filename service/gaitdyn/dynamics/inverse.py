@@ -25,7 +25,8 @@ from ..errors import InvalidInput, NumericalFailure
 from .loading import GaitModel
 
 __all__ = ["floating_base_motion", "inverse_dynamics", "InverseDynamics", "segment_angle", "rnea_batch",
-           "aba_batch", "mass_matrix_batch", "planar_chain", "generalized_external_forces", "PlanarJoint", "planar_points", "planar_velocities"]
+           "aba_batch", "mass_matrix_batch", "planar_chain", "generalized_external_forces", "PlanarJoint",
+           "planar_points", "planar_velocities"]
 
 
 def segment_angle(low_xy: np.ndarray, high_xy: np.ndarray) -> np.ndarray:
@@ -271,7 +272,8 @@ def aba_batch(model: pin.Model, q: np.ndarray, v: np.ndarray, tau: np.ndarray) -
 def mass_matrix_batch(model: pin.Model, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """The joint-space inertia M(q) (n, nv, nv) and the generalised gravity G(q) (n, nv) at every row of q, from
     nv + 1 batched RNEA sweeps: G = RNEA(q, 0, 0) and column j of M = RNEA(q, 0, e_j) − G (RNEA is affine in a at
-    zero velocity). Both triangles are filled; equal to ``pin.crba`` to round-off (tests/dynamics/test_batched_series.py)."""
+    zero velocity). Both triangles are filled; equal to ``pin.crba`` to round-off
+    (tests/dynamics/test_batched_series.py)."""
     n, nv = q.shape[0], model.nv
     zero = np.zeros((n, nv))
     G = rnea_batch(model, q, zero, zero)
