@@ -315,3 +315,41 @@ def test_foot_geometry_on_the_wire_and_in_the_subject():
         bad = {"subject": {"segments": {"right_foot": {"toe_from_ankle_m": 0.01}}}, "samples": 41}
         r = c.post("/v1/orthosis/torque-specifications", json=bad)
         assert r.status_code == 422 and r.json()["field"].endswith("right_foot.toe_from_ankle_m"), r.json()
+
+
+def test_smooth_transition_never_pulls_on_the_floor(ref_data):
+    """Ren's law gives the trailing foot's vertical force as a share of its load at the strike; where the whole body's
+    vertical force falls below that share (a base path with a sharp heel-strike acceleration: Winter's trochanter at
+    a 6 Hz base filter drops the total to 0.5 BW at his right strike), the leading foot would carry a negative force.
+    Every foot's force stays ≥ 0 and ≤ the total, the trailing foot carrying at most the whole of it."""
+    with open(ref_data / "winter_appendix_a_walking/table_a1_raw_marker_coordinates_cm.csv") as fh:
+        rows = list(csv.DictReader(fh))
+    frames = range(28, 98)
+    hx = tuple(float(rows[f - 1]["hip_greater_trochanter_x_cm"]) / 100 for f in frames)
+    hy = tuple(float(rows[f - 1]["hip_greater_trochanter_y_cm"]) / 100 for f in frames)
+    kin = replace(winter_stride(), hip_x_m=hx, hip_y_m=hy)
+    m = specify_torque(WINTER, kin, events=WINTER_EVENTS, springs=False, base_cutoff_hz=6.0)
+    fy = {s: m.feet[s]["grf_y_N"] for s in ("right", "left")}
+    total = fy["right"] + fy["left"]
+    for s in ("right", "left"):
+        assert np.all(fy[s] >= 0.0), (s, fy[s].min())
+        assert np.all(fy[s] <= total + 1e-9)
+
+
+def test_a_motion_that_needs_the_floor_to_pull_is_not_trusted():
+    """A knee history with a 48° jump (the golden case ``orth_given_angles``) and the filter off: the prescribed motion
+    needs −1.4 kN of vertical force at 7 % of the cycle. No foot pulls on the floor, and the quality block says why."""
+    import math
+    n = 51
+    s = [i / (n - 1) for i in range(n)]
+    knee = [30 - 28 * math.cos(2 * math.pi * (x - 0.1)) if x > 0.55 else 8 + 10 * math.sin(math.pi * x / 0.55)
+            for x in s]
+    knee[-1] = knee[0]
+    kin = ClinicalKinematics(tuple(20 * math.cos(2 * math.pi * x) + 5 for x in s), tuple(knee),
+                             tuple(5 * math.sin(2 * math.pi * x) for x in s), trunk_tilt_deg=4.0)
+    m = specify_torque(Subject(height_m=1.75, mass_kg=80), kin, cadence_cycles_per_min=50, ground_slope_deg=3,
+                       filter_cutoff_hz=None, samples=61, springs=False)
+    for side in ("right", "left"):
+        assert np.all(m.feet[side]["grf_y_N"] >= 0.0)
+    assert not m.quality["trustworthy"]
+    assert any("floor to pull" in r and "filter_cutoff_hz" in r for r in m.quality["reasons"]), m.quality["reasons"]

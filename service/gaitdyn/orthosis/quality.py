@@ -5,6 +5,7 @@
 - Whole-body residual of the prescribed motion (force RMS/peak in N and % body weight, moment RMS/peak in N·m and
   N·m/kg): with measured plates it measures how well kinematics, body model and plates agree; with predicted forces
   it is what the COP law leaves unbalanced.
+- A prescribed motion whose whole-body vertical force falls below zero (the floor would have to pull).
 - Predicted peak moments against adult normative peaks (N·m/kg; Winter's Appendix A adult stride and the ranges
   Winter 2009 gives for natural walking: hip 0.5–1.0, knee 0.3–0.7, ankle 1.2–1.6): a peak more than 1.5× the
   upper end is flagged.
@@ -58,6 +59,14 @@ def assess(dr, tau: dict, gm, pct: np.ndarray, *, measured: bool) -> dict:
         reasons.append(f"whole-body residual force {100 * f_rms / weight:.1f} % body weight RMS")
     if m_rms / mass > THRESHOLDS["residual_moment_rms_N_m_per_kg"][src]:
         reasons.append(f"whole-body residual moment {m_rms / mass:.2f} N·m/kg RMS")
+    if not measured:
+        # the prescribed motion's whole-body vertical force below zero: it needs the floor to pull, which no foot can
+        # (``split``: the feet then carry none of it and the residual holds it)
+        k = int(np.argmin(dr.grf[body, 1]))
+        if dr.grf[k, 1] < 0.0:
+            reasons.append(f"the motion needs the floor to pull down ({dr.grf[k, 1]:.0f} N vertical at {pct[k]:.0f} % "
+                           "of the cycle; the feet carry none of it): the angle histories are too rough for their "
+                           "sampling — keep filter_cutoff_hz on or give more samples")
     if measured:
         # a steady stride returns to its momentum: its plates must average the body weight (along the slope normal)
         body_fy = sum(dr.feet[s]["force"][body, 1] for s in ("right", "left"))

@@ -130,6 +130,7 @@ def _single_support(ctx: SplitContext, out: dict, plan: dict) -> None:
     """The stance foot carries F; its COP by the chosen single-support law."""
     for side, sel in plan["ss"].items():
         out[side]["force"][sel] = ctx.F[sel]
+        np.maximum(out[side]["force"][:, 1], 0.0, out=out[side]["force"][:, 1])   # a foot cannot pull on the floor
         if ctx.single_support_cop == "moment_balance":
             out[side]["cop_x"][sel] = ctx.M_O[sel] / ctx.F[sel, 1]
         else:
@@ -209,9 +210,13 @@ def smooth_transition(ctx: SplitContext) -> dict:
     F = ctx.F
     for mask, trail, lead, strike, fa, fv, cop_trail, cop_lead in plan["ds"]:
         X0 = F[:-1][strike]
-        ft = columns(X0[0] * fa, X0[1] * fv)
+        # Ren's shape is the trailing foot's share of its load at the strike; neither foot pulls on the floor: where
+        # the whole body's vertical force is below that share (a base path with a sharp strike transient), the
+        # trailing foot carries all of it and the leading none (what cannot be balanced is the reported residual)
+        fy_total = np.maximum(F[mask, 1], 0.0)
+        ft = columns(X0[0] * fa, np.clip(X0[1] * fv, 0.0, fy_total))
         out[trail]["force"][mask] = ft
-        out[lead]["force"][mask] = F[mask] - ft
+        out[lead]["force"][mask] = columns(F[mask, 0] - ft[:, 0], fy_total - ft[:, 1])
         out[trail]["cop_x"][mask] = cop_trail
         out[lead]["cop_x"][mask] = cop_lead
     _point_at_pivot(ctx, out)
