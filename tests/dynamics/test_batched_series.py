@@ -18,33 +18,51 @@ def _random_trajectory(gm, n, seed):
     return q, v, tau
 
 
+def _close(x, y, scale):
+    np.testing.assert_allclose(x, y, rtol=0, atol=1e-12 * max(1.0, scale))
+
+
 @pytest.mark.parametrize("name", ["ip", "hat", "biped7"])
 def test_grf_by_cause_series_is_the_per_sample_split(name):
+    """The batched split (M and g from RNEA sweeps, J_com and J̇_com v from the planar kinematics) against the
+    per-sample one (CRBA, nonLinearEffects, computeGeneralizedGravity, jacobianCenterOfMass), to 1e-15 × cond(M)
+    of the largest part: they sum differently."""
+    import pinocchio as pin
     gm = load_model(name, Subject(height_m=1.7, mass_kg=66))
     q, v, tau = _random_trajectory(gm, 37, 3)
     s = grf_by_cause_series(gm, q, v, tau)
+    data = gm.data()
     for i in range(len(q)):
         one = grf_by_cause(gm, q[i], v[i], tau[i])
-        assert np.array_equal(s.total[i], one.total)
-        assert np.array_equal(s.gravity[i], one.gravity)
-        assert np.array_equal(s.velocity[i], one.velocity)
-        assert np.array_equal(s.a[i], one.a)
+        # everything passes through M⁻¹: the terms' round-off grows by M's condition number (biped7's feet: ~1e4 here),
+        # relative to the largest part (the joints' parts can be far larger than the total they sum to)
+        M = pin.crba(gm.model, data, q[i])
+        cond = float(np.linalg.cond(np.triu(M) + np.triu(M, 1).T))
+        scale = 1e-3 * cond * float(np.max(np.abs([one.total, one.gravity, one.velocity, *one.joints.values()])))
+        _close(s.total[i], one.total, scale)
+        _close(s.gravity[i], one.gravity, scale)
+        _close(s.velocity[i], one.velocity, scale)
+        _close(s.a[i], one.a, 1e-3 * cond * float(np.max(np.abs(one.a))))
         for nm, part in one.joints.items():
-            assert np.array_equal(s.joints[nm][i], part), nm
+            _close(s.joints[nm][i], part, scale)
 
 
 @pytest.mark.parametrize("name", ["ip", "hat", "biped7"])
 def test_root_wrench_series_is_the_per_sample_wrench(name):
     from gaitdyn.dynamics import root_wrench_series
     from gaitdyn.dynamics.grf import root_wrench_unchecked
+    from gaitdyn.dynamics.series import _planar_root_twin
     gm = load_model(name, Subject())
     q, v, a = _random_trajectory(gm, 23, 5)
     s = root_wrench_series(gm, q, v, a)
     data = gm.data()
+    assert _planar_root_twin(gm.model) is not None             # the batched route is the one under test
     for i in range(len(q)):
         w = root_wrench_unchecked(gm.model, data, q[i], v[i], a[i])
-        assert np.array_equal(s.force_N[i], w.force_N) and np.array_equal(s.tau[i], w.tau)
-        assert s.moment_about_origin_N_m[i] == w.moment_about_origin_N_m
+        scale = max(1.0, float(np.max(np.abs(w.force_N))), float(np.max(np.abs(w.tau))))
+        np.testing.assert_allclose(s.force_N[i], w.force_N, rtol=0, atol=1e-14 * scale)
+        np.testing.assert_allclose(s.tau[i], w.tau, rtol=0, atol=1e-14 * scale)
+        assert s.moment_about_origin_N_m[i] == pytest.approx(w.moment_about_origin_N_m, rel=1e-14, abs=1e-14 * scale)
 
 
 def _pin_state(gm, n, seed):
@@ -87,16 +105,26 @@ def test_planar_frame_and_com_kinematics_equal_pinocchio_to_round_off(name):
                                        .linear[:2], rtol=0, atol=1e-14)
 
 
-def test_grf_by_cause_series_with_the_callers_crba_and_bias_is_bit_equal():
+def test_grf_by_cause_series_with_the_callers_terms_is_its_own_to_round_off():
+    """The caller's CRBA (upper triangle), bias and gravity give the split the series computes itself, to round-off;
+    given the series' own batched terms, the same bits."""
     import pinocchio as pin
+
+    from gaitdyn.dynamics.inverse import mass_matrix_batch, rnea_batch
     gm = load_model("hat", Subject())
     q, v, tau = _random_trajectory(gm, 31, 12)
     data = gm.data()
     M = np.array([pin.crba(gm.model, data, qi) for qi in q])
     h = np.array([pin.nonLinearEffects(gm.model, data, qi, vi) for qi, vi in zip(q, v, strict=True)])
-    a, b = grf_by_cause_series(gm, q, v, tau), grf_by_cause_series(gm, q, v, tau, crba_upper=M, bias=h)
-    for x, y in ((a.total, b.total), (a.gravity, b.gravity), (a.velocity, b.velocity), (a.a, b.a),
-                 (a.joints["hip"], b.joints["hip"])):
+    g = np.array([pin.computeGeneralizedGravity(gm.model, data, qi) for qi in q])
+    a, b = grf_by_cause_series(gm, q, v, tau), grf_by_cause_series(gm, q, v, tau, crba_upper=M, bias=h, gravity=g)
+    scale = float(np.max(np.abs(a.total)))
+    for x, y in ((a.total, b.total), (a.gravity, b.gravity), (a.velocity, b.velocity), (a.joints["hip"], b.joints["hip"])):
+        _close(x, y, scale)
+    _close(a.a, b.a, float(np.max(np.abs(a.a))))
+    Mb, gb = mass_matrix_batch(gm.model, q)
+    c = grf_by_cause_series(gm, q, v, tau, crba_upper=Mb, bias=rnea_batch(gm.model, q, v, np.zeros_like(v)), gravity=gb)
+    for x, y in ((a.total, c.total), (a.gravity, c.gravity), (a.velocity, c.velocity), (a.a, c.a)):
         assert np.array_equal(x, y)
 
 
@@ -133,7 +161,7 @@ def test_stance_terms_series_equal_the_per_sample_route(name):
     gm = load_model(name, Subject())
     sd = StanceDynamics(gm)
     theta, omega = np.linspace(0.35, -0.35, 41), np.linspace(-1.4, -2.1, 41)
-    alpha, tau_hip, M, h = sd.terms_series(theta, omega)
+    alpha, tau_hip, M, h, g = sd.terms_series(theta, omega)
     assert sd.aba_calls == 41
     data = gm.data()
     for i, (th, om) in enumerate(zip(theta, omega, strict=True)):
@@ -147,5 +175,6 @@ def test_stance_terms_series_equal_the_per_sample_route(name):
         assert alpha[i] == pytest.approx(a, rel=1e-13, abs=1e-13)
         assert tau_hip[i] == pytest.approx(tau[-1] if sd.hat else 0.0, rel=1e-13, abs=1e-12)
         np.testing.assert_allclose(h[i], hi, rtol=1e-13, atol=1e-12)
+        np.testing.assert_allclose(g[i], pin.computeGeneralizedGravity(gm.model, data, q), rtol=1e-13, atol=1e-12)
         np.testing.assert_allclose(np.triu(M[i]), np.triu(Mi), rtol=1e-13, atol=1e-13)
         assert sd.alpha(th, om) == pytest.approx(alpha[i], rel=1e-13, abs=1e-13)   # the integrators' route

@@ -5,6 +5,7 @@ from __future__ import annotations
 import ast
 
 import numpy as np
+import pinocchio as pin
 import pytest
 
 from gaitdyn.body import Subject
@@ -48,17 +49,24 @@ def test_series_equal_the_single_sample_wrappers(model, rng):
     com = com_series(gm, q, v, a)
     for i in range(len(q)):
         np.testing.assert_array_equal(tau[i], rnea(gm, q[i], v[i], a[i]))
-        one = grf_root_wrench(gm, q[i], v[i], a[i])
-        np.testing.assert_array_equal(root.force_N[i], one.force_N)
-        assert root.moment_about_origin_N_m[i] == one.moment_about_origin_N_m
+        one = grf_root_wrench(gm, q[i], v[i], a[i])       # the planar-root twin's RNEA: equal to round-off
+        f_tol = 1e-14 * max(1.0, float(np.max(np.abs(one.force_N))))
+        np.testing.assert_allclose(root.force_N[i], one.force_N, rtol=0, atol=f_tol)
+        assert root.moment_about_origin_N_m[i] == pytest.approx(one.moment_about_origin_N_m, rel=1e-14, abs=1e-12)
         s = grf_by_cause(gm, q[i], v[i], tau[i])
-        np.testing.assert_array_equal(split.total[i], s.total)
+        # batched terms (RNEA sweeps, planar COM kinematics): round-off of the largest part, grown by M's condition
+        M = pin.crba(gm.model, gm.data(), q[i])
+        cond = float(np.linalg.cond(np.triu(M) + np.triu(M, 1).T))
+        tol = 1e-15 * cond * max(1.0, float(np.max(np.abs([s.total, *s.joints.values()]))))
+        np.testing.assert_allclose(split.total[i], s.total, rtol=0, atol=tol)
         for j in s.joints:
-            np.testing.assert_array_equal(split.joints[j][i], s.joints[j])
+            np.testing.assert_allclose(split.joints[j][i], s.joints[j], rtol=0, atol=tol)
         c = com_kinematics(gm, q[i], v[i], a[i])
         np.testing.assert_allclose(com.p[i], c.p[:2], rtol=0, atol=1e-15)
         np.testing.assert_allclose(com.a[i], c.a[:2], rtol=0, atol=1e-12)
-    assert np.max(split.residual_N) < 1e-9
+    # the parts sum to the total up to round-off of the largest part (biped7's random states: parts of ~7e4 N)
+    largest = float(np.max(np.abs([split.total, *split.joints.values()])))
+    assert np.max(split.residual_N) < 1e-13 * largest
     # Newton: m a_com − m g⃗ equals the root-wrench GRF (the torques are those of inverse dynamics)
     g = np.array([0.0, -gm.gravity_m_s2])
     np.testing.assert_allclose(gm.total_mass_kg * (com_acceleration_series(gm, q, v, a) - g), root.force_N,

@@ -271,18 +271,35 @@ def aba_batch(model: pin.Model, q: np.ndarray, v: np.ndarray, tau: np.ndarray) -
 
 def mass_matrix_batch(model: pin.Model, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """The joint-space inertia M(q) (n, nv, nv) and the generalised gravity G(q) (n, nv) at every row of q, from
-    nv + 1 batched RNEA sweeps: G = RNEA(q, 0, 0) and column j of M = RNEA(q, 0, e_j) − G (RNEA is affine in a at
-    zero velocity). Both triangles are filled; equal to ``pin.crba`` to round-off
+    nv + 1 batched RNEA sweeps: G = RNEA(q, 0, 0), and column j of M = RNEA(q, 0, e_j) of the model without gravity
+    (RNEA is linear in a at zero velocity and zero gravity: no subtraction of G, whose size would cost M's small
+    entries their digits). Both triangles are filled; equal to ``pin.crba`` to round-off
     (tests/dynamics/test_batched_series.py)."""
     n, nv = q.shape[0], model.nv
     zero = np.zeros((n, nv))
     G = rnea_batch(model, q, zero, zero)
+    weightless = _weightless(model)
     M = np.empty((n, nv, nv))
     for j in range(nv):
         e = np.zeros((n, nv))
         e[:, j] = 1.0
-        M[:, :, j] = rnea_batch(model, q, zero, e) - G
+        M[:, :, j] = rnea_batch(weightless, q, zero, e)
     return M, G
+
+
+_WEIGHTLESS: dict[int, tuple] = {}
+
+
+def _weightless(model: pin.Model) -> pin.Model:
+    """A copy of ``model`` with zero gravity, kept per model (read-only once built)."""
+    hit = _WEIGHTLESS.get(id(model))
+    if hit is None or hit[0] is not model:
+        copy = pin.Model(model)
+        copy.gravity = pin.Motion.Zero()
+        if len(_WEIGHTLESS) > 64:
+            _WEIGHTLESS.clear()
+        hit = _WEIGHTLESS[id(model)] = (model, copy)
+    return hit[1]
 
 
 @dataclass(frozen=True)

@@ -23,7 +23,15 @@ import pinocchio as pin
 
 from ..errors import InvalidInput, NumericalFailure
 from .core import _model, as_rows
-from .inverse import _planar_placements, planar_accelerations, planar_chain, planar_points, planar_velocities
+from .inverse import (
+    _planar_placements,
+    mass_matrix_batch,
+    planar_accelerations,
+    planar_chain,
+    planar_points,
+    planar_velocities,
+    rnea_batch,
+)
 
 __all__ = ["COMSeries", "RootWrenchSeries", "GRFSplitSeries", "com_series", "com_acceleration_series",
            "rnea_series", "root_wrench_series", "grf_by_cause_series", "frame_kinematics_series",
@@ -197,20 +205,74 @@ class RootWrenchSeries:
 
 
 def root_wrench_series(m, q, v, a) -> RootWrenchSeries:
-    """GRF route 3 at every sample: RNEA, then the root joint's transmitted force mapped to the world frame."""
+    """GRF route 3 at every sample: RNEA, then the root joint's transmitted force mapped to the world frame.
+
+    A model rooted by a hinge about z (the stance models, the fixed-foot biped) takes one batched RNEA of its planar-root
+    twin (:func:`_planar_root_twin`): with the root's translations held at zero, the planar joint's generalised forces
+    are the root's transmitted force in its own frame and the moment about its axis — the same spatial force RNEA
+    transmits through the hinge (equal to the per-sample route to round-off; tests/dynamics/test_batched_series.py).
+    Any other model: ``pin.rnea`` and the root's ``oMi`` at every sample."""
     model = _model(m)
     Q, V, A = _trajectory(model, q, v, a)
     n = Q.shape[0]
-    data = model.createData()
-    force, moment, tau = np.zeros((n, 2)), np.zeros(n), np.zeros((n, model.nv))
-    oMi, f = data.oMi, data.f                         # the containers, looked up once
-    for i in range(n):                                # root_wrench_unchecked, inlined (the same calls)
-        tau[i] = pin.rnea(model, data, Q[i], V[i], A[i])
-        pin.updateGlobalPlacements(model, data)       # rnea does not refresh oMi
-        f_W = oMi[1].act(f[1])
-        force[i], moment[i] = f_W.linear[:2], f_W.angular[2]
+    twin = _planar_root_twin(model) if n else None
+    if twin is not None:
+        force, moment, tau = _twin_root_wrench(model, twin, Q, V, A)
+    else:
+        data = model.createData()
+        force, moment, tau = np.zeros((n, 2)), np.zeros(n), np.zeros((n, model.nv))
+        oMi, f = data.oMi, data.f                         # the containers, looked up once
+        for i in range(n):                                # root_wrench_unchecked, inlined (the same calls)
+            tau[i] = pin.rnea(model, data, Q[i], V[i], A[i])
+            pin.updateGlobalPlacements(model, data)       # rnea does not refresh oMi
+            f_W = oMi[1].act(f[1])
+            force[i], moment[i] = f_W.linear[:2], f_W.angular[2]
     _checked("root_wrench_series", force, moment, tau)
     return RootWrenchSeries(force, moment, tau)
+
+
+_TWINS: dict[int, tuple] = {}
+
+
+def _planar_root_twin(model: pin.Model) -> pin.Model | None:
+    """The model with its root hinge (joint 1, revolute about z, placed by a rotation about z) replaced by a planar
+    joint at the same placement, every other joint, placement and inertia copied in order (so joint i is joint i);
+    None for any other model (or one with armature, which RNEA adds and the twin would not carry). Kept per model
+    (read-only once built)."""
+    hit = _TWINS.get(id(model))
+    if hit is not None and hit[0] is model:
+        return hit[1]
+    twin = None
+    R = model.jointPlacements[1].rotation if model.njoints > 1 else None
+    if (R is not None and model.joints[1].shortname() == "JointModelRZ" and abs(R[2, 2] - 1.0) < 1e-15
+            and not np.any(np.asarray(model.armature))):
+        twin = pin.Model()
+        twin.gravity = model.gravity
+        for i in range(1, model.njoints):
+            joint = pin.JointModelPlanar() if i == 1 else model.joints[i]
+            j = twin.addJoint(model.parents[i], joint, model.jointPlacements[i], model.names[i])
+            twin.appendBodyToJoint(j, model.inertias[i], pin.SE3.Identity())
+    if len(_TWINS) > 256:
+        _TWINS.clear()
+    _TWINS[id(model)] = (model, twin)
+    return twin
+
+
+def _twin_root_wrench(model: pin.Model, twin: pin.Model, Q, V, A):
+    """(force (n, 2) in the world, moment about the world origin (n,), the model's tau (n, nv)) from one batched RNEA
+    of the planar-root twin: q = (0, 0, cos θ, sin θ, q_rest), v = (0, 0, θ̇, v_rest), a = (0, 0, θ̈, a_rest)."""
+    n = Q.shape[0]
+    c, s = np.cos(Q[:, 0]), np.sin(Q[:, 0])
+    z = np.zeros((n, 2))
+    T = rnea_batch(twin, np.hstack([z, c[:, None], s[:, None], Q[:, 1:]]), np.hstack([z, V]), np.hstack([z, A]))
+    placement = model.jointPlacements[1]
+    c0, s0 = placement.rotation[0, 0], placement.rotation[1, 0]
+    fx, fy = c * T[:, 0] - s * T[:, 1], s * T[:, 0] + c * T[:, 1]      # the joint's frame → its placement's
+    force = np.empty((n, 2))
+    force[:, 0], force[:, 1] = c0 * fx - s0 * fy, s0 * fx + c0 * fy    # → the world
+    px, py = placement.translation[0], placement.translation[1]
+    moment = T[:, 2] + px * force[:, 1] - py * force[:, 0]            # about the hinge → about the origin
+    return force, moment, np.ascontiguousarray(T[:, 2:])
 
 
 @dataclass(frozen=True)
@@ -231,38 +293,61 @@ class GRFSplitSeries:
         return np.max(np.abs(self.total - s), axis=1)
 
 
-def grf_by_cause_series(m, q, v, tau, *, crba_upper=None, bias=None) -> GRFSplitSeries:
+def _com_jacobian_series(model: pin.Model, Q: np.ndarray, V: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(J_com (n, 2, nv), J̇_com v (n, 2)) at every sample. A planar chain: the COM acceleration of the vectorised
+    planar kinematics is J_com a + J̇_com v, so column j is its value at (v = 0, a = e_j) and J̇_com v its value at
+    (v, a = 0); any other model: ``pin.jacobianCenterOfMass`` and ``pin.centerOfMass(q, v, 0)`` per sample."""
+    n, nv = Q.shape[0], model.nv
+    J, JDV = np.empty((n, 2, nv)), np.empty((n, 2))
+    chain = planar_chain(model) if n else None
+    zero = np.zeros((n, nv))
+    if chain is not None:                 # one call over nv + 1 stacked copies of the samples: (v, 0), (0, e_j)
+        Qs = np.tile(Q, (nv + 1, 1))
+        Vs = np.concatenate([V, np.zeros((nv * n, nv))])
+        As = np.zeros(((nv + 1) * n, nv))
+        for j in range(nv):
+            As[(j + 1) * n:(j + 2) * n, j] = 1.0
+        acc = _planar_com(model, chain, Qs, Vs, As)[2]
+        JDV[...] = acc[:n]
+        for j in range(nv):
+            J[:, :, j] = acc[(j + 1) * n:(j + 2) * n]
+        return J, JDV
+    data = model.createData()
+    acom = data.acom
+    for i in range(n):
+        J[i] = pin.jacobianCenterOfMass(model, data, Q[i]).reshape(3, nv)[:2]
+        pin.centerOfMass(model, data, Q[i], V[i], zero[i])
+        JDV[i] = acom[0][:2]                                 # J̇_com v (a = 0)
+    return J, JDV
+
+
+def grf_by_cause_series(m, q, v, tau, *, crba_upper=None, bias=None, gravity=None) -> GRFSplitSeries:
     """:func:`~gaitdyn.dynamics.grf.grf_by_cause` at every sample (a model rooted at its stance contact).
 
-    The Pinocchio terms (M, g, C v, J_com, J̇_com v) are gathered per sample, then the split's algebra runs once
-    over the stacked arrays: the same operations as :func:`~gaitdyn.dynamics.grf.split_unchecked`, bit for bit
-    (numpy's stacked ``inv`` and ``matmul`` apply the single-matrix kernels to each sample;
-    ``tests/dynamics/test_batched_series.py``). A caller that already ran ``pin.crba`` (upper triangle) and
-    ``pin.nonLinearEffects`` at these states passes them as ``crba_upper`` (n, nv, nv) and ``bias`` (n, nv)."""
+    The terms come from batched sweeps — M and g from nv + 1 RNEA sweeps (:func:`mass_matrix_batch`), C v + g from
+    one more, J_com and J̇_com v from the vectorised planar kinematics of the COM at (v = 0, a = e_j) and (v, a = 0)
+    (``pin.jacobianCenterOfMass`` and ``pin.centerOfMass`` per sample for a model that is not a planar chain) —
+    then the split's algebra runs once over the stacked arrays, the operations of
+    :func:`~gaitdyn.dynamics.grf.split_unchecked` (numpy's stacked ``inv`` and ``matmul``): equal to the per-sample
+    split to round-off (``tests/dynamics/test_batched_series.py``). A caller that already has M (upper triangle at
+    least), the bias C v + g and g at these states passes them as ``crba_upper`` (n, nv, nv), ``bias`` (n, nv) and
+    ``gravity`` (n, nv)."""
     model = _model(m)
     if model.joints[1].nq != 1:
         raise InvalidInput("model", "the split needs a model rooted at its stance contact by a hinge")
     Q, V, TAU = _trajectory(model, q, v, tau, a_name="tau")
     n, nv = Q.shape[0], model.nv
-    data = model.createData()
-    given = crba_upper is not None and bias is not None
-    if given:
+    zero = np.zeros((n, nv))
+    if crba_upper is not None and bias is not None:
         M, NLE = np.array(crba_upper, dtype=float).reshape(n, nv, nv), np.array(bias, dtype=float).reshape(n, nv)
     else:
-        M, NLE = np.empty((n, nv, nv)), np.empty((n, nv))
-    G, J, JDV = np.empty((n, nv)), np.empty((n, 2, nv)), np.empty((n, 2))
-    zero = np.zeros(nv)
-    acom = data.acom
-    for i in range(n):
-        qi = Q[i]
-        if not given:
-            M[i] = pin.crba(model, data, qi)
-        G[i] = pin.computeGeneralizedGravity(model, data, qi)
-        if not given:
-            NLE[i] = pin.nonLinearEffects(model, data, qi, V[i])
-        J[i] = pin.jacobianCenterOfMass(model, data, qi).reshape(3, nv)[:2]
-        pin.centerOfMass(model, data, qi, V[i], zero)
-        JDV[i] = acom[0][:2]                                 # J̇_com v (a = 0)
+        M, G_rnea = mass_matrix_batch(model, Q)
+        NLE = rnea_batch(model, Q, V, zero)
+        gravity = G_rnea if gravity is None else gravity
+    G = rnea_batch(model, Q, zero, zero) if gravity is None else np.array(gravity, dtype=float).reshape(n, nv)
+    J, JDV = _com_jacobian_series(model, Q, V)
+    data = model.createData()
+    pin.centerOfMass(model, data, Q[0] if n else pin.neutral(model))    # data.mass[0], summed as Pinocchio does
     mass = float(data.mass[0])
     il = np.tril_indices(nv, -1)
     M[:, il[0], il[1]] = M[:, il[1], il[0]]                 # CRBA fills only the upper triangle

@@ -75,22 +75,22 @@ class StanceDynamics:
         return self._hip()
 
     def terms_series(self, theta: np.ndarray, omega: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray,
-                                                                           np.ndarray]:
-        """(α (n,), τ_hip (n,), M (n, nv, nv), h (n, nv)) at every sample of an arc, in batched C++ sweeps instead of
-        three Pinocchio calls per sample: M from RNEA columns (:func:`mass_matrix_batch`, equal to CRBA to
-        round-off), h = RNEA(q, v, 0), τ_hip by :meth:`hip_torque`'s expression, α = ABA(q, v, [0, τ_hip])
+                                                                           np.ndarray, np.ndarray]:
+        """(α (n,), τ_hip (n,), M (n, nv, nv), h (n, nv), g (n, nv)) at every sample of an arc, in batched C++ sweeps
+        instead of three Pinocchio calls per sample: M and g from RNEA sweeps (:func:`mass_matrix_batch`, equal to
+        CRBA and computeGeneralizedGravity to round-off), h = RNEA(q, v, 0), τ_hip by :meth:`hip_torque`'s expression, α = ABA(q, v, [0, τ_hip])
         (``abaInParallel``: ``pin.aba`` to round-off). Counts one ABA call per sample. The per-sample outputs of a
         step (``simulate._outputs``) use it; the integrators keep :meth:`alpha`."""
         model, n = self.gm.model, theta.shape[0]
         Q, V = theta[:, None] * self.d, omega[:, None] * self.d
-        M, _ = mass_matrix_batch(model, Q)
+        M, G = mass_matrix_batch(model, Q)
         h = rnea_batch(model, Q, V, np.zeros((n, model.nv)))
         tau = np.zeros((n, model.nv))
         if self.hat:
             m01 = M[:, 0, 1]
             tau[:, 1] = (m01 - M[:, 1, 1]) * (-h[:, 0] / (M[:, 0, 0] - m01)) + h[:, 1]
         self.ws.aba_calls += n
-        return aba_batch(model, Q, V, tau)[:, 0], tau[:, -1] if self.hat else np.zeros(n), M, h
+        return aba_batch(model, Q, V, tau)[:, 0], tau[:, -1] if self.hat else np.zeros(n), M, h, G
 
     def alpha(self, theta: float, omega: float) -> float:
         """θ̈1 [rad/s²] at (θ [rad], ω [rad/s]): τ_hip by :meth:`hip_torque`'s expression, then ABA, inlined on the

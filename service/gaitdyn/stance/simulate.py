@@ -269,12 +269,12 @@ def _outputs(sd: StanceDynamics, theta: np.ndarray, omega: np.ndarray) -> dict:
     """Every per-sample quantity at the resampled states (θ, θ̇) of the arc (module docstring), through the
     ``gaitdyn.dynamics`` series helpers; arrays of shape (n,) or (n, 2)."""
     gm = sd.gm
-    alpha, tau_hip, M, h = sd.terms_series(theta, omega)   # α, τ_hip and the M, bias they came from (batched)
+    alpha, tau_hip, M, h, G = sd.terms_series(theta, omega)   # α, τ_hip and the M, bias, gravity (batched)
     Q, V, A = theta[:, None] * sd.d, omega[:, None] * sd.d, alpha[:, None] * sd.d
     TAU = np.zeros((len(theta), gm.nv))
     if sd.hat:
         TAU[:, -1] = tau_hip
-    split = grf_by_cause_series(gm, Q, V, TAU, crba_upper=M, bias=h)
+    split = grf_by_cause_series(gm, Q, V, TAU, crba_upper=M, bias=h, gravity=G)
     inverse = root_wrench_series(gm, Q, V, A)        # inverse dynamics check of the simulated motion, GRF route 3
     hip_p, hip_v = frame_kinematics_series(gm, "hip_center", Q, V)
     com = com_series(gm, Q, V)
