@@ -83,15 +83,25 @@ def _csv_cells(text):
 
 #: Counters of the stance step's work, not results: the shooting stops when its residual is below tolerance, and on
 #: another CPU the same residual can land on the other side of it (stance_hat_taylor2: 4 integrations and 2511 ABA
-#: calls where recorded, 5 and 3084 here, every curve and summary value equal to 1e-12). They are compared apart:
-#: at most one integration more or less.
+#: calls where recorded, 5 and 3084 here, every curve and summary value equal to 1e-12; a better shooting estimate
+#: took the IP's natural step from 678 to 542 ABA calls). They are compared apart, in every step summary of a
+#: response (a batch's results too): at most one integration more or less.
 WORK_COUNTERS = ("aba_calls", "integrations")
 
 
+def _summaries(body) -> list:
+    """The step summaries of a response: its own, and each batch result's."""
+    if not isinstance(body, dict):
+        return []
+    out = [body.get("summary")]
+    if isinstance(body.get("results"), list):
+        out += [r.get("summary") for r in body["results"] if isinstance(r, dict)]
+    return [s for s in out if isinstance(s, dict)]
+
+
 def _counters(entry) -> dict:
-    body = entry["body"]
-    summary = body.get("summary") if isinstance(body, dict) else None
-    return {k: summary[k] for k in WORK_COUNTERS if isinstance(summary, dict) and k in summary}
+    return {(i, k): summary[k] for i, summary in enumerate(_summaries(entry["body"])) for k in WORK_COUNTERS
+            if k in summary}
 
 
 def _normalise(entry):
@@ -100,9 +110,9 @@ def _normalise(entry):
         body = json.loads(json.dumps(body))
         for k in ("software_version",):
             body.pop(k, None)
-        if isinstance(body.get("summary"), dict):
+        for summary in _summaries(body):
             for k in WORK_COUNTERS:
-                body["summary"].pop(k, None)
+                summary.pop(k, None)
         for r in body.get("results", []) if isinstance(body.get("results"), list) else []:
             if isinstance(r, dict):
                 r.pop("software_version", None)
@@ -122,8 +132,9 @@ def test_http_outputs_unchanged():
     for name in gold["http"]:
         was, got = _counters(gold["http"][name]), _counters(now["http"][name])
         assert was.keys() == got.keys(), name
-        if "integrations" in was:
-            assert abs(got["integrations"] - was["integrations"]) <= 1, (name, was, got)
+        for key, n in was.items():
+            if key[1] == "integrations":
+                assert abs(got[key] - n) <= 1, (name, was, got)
 
 
 def test_library_outputs_unchanged():

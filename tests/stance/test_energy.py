@@ -14,7 +14,8 @@ from gaitdyn.stance import simulate_step
 def test_energy_arc_matches_dop853(model, gait):
     ref = simulate_step(model, gait=gait)
     en = simulate_step(model, gait=gait, integrator="energy")
-    # no shooting: about half the ABA calls of dop853's three whole-arc integrations (333 vs 654 on hat/fast)
+    # no shooting: the stage 1 profile (48 ABA calls) and the 101 outputs, vs dop853 with three whole-arc integrations
+    # on top (149 vs 470 on hat/fast)
     assert en.success and en.summary.integrations == 0 and en.summary.aba_calls < 0.6 * ref.summary.aba_calls
     cr, ce = ref.curves(), en.curves()
     assert cr.keys() == ce.keys()
@@ -32,3 +33,33 @@ def test_energy_arc_matches_dop853(model, gait):
 def test_energy_takes_no_time_step():
     with pytest.raises(InfeasibleGait):
         simulate_step("hat", integrator="energy", dt_s=1e-3)
+
+
+@pytest.mark.parametrize("model", ["ip", "hat"])
+@pytest.mark.parametrize("step_length_m", [0.3, 0.7, 1.1])
+def test_theta_profile_is_the_tight_dop853_profile(model, step_length_m):
+    """The shooting's stage 1 (and the energy solution's) u(θ) = P(θ) + Q(θ) u0 from A(θ), B(θ) at Chebyshev nodes
+    (one batched sweep) agrees with a DOP853 integration of du/dθ = A + 2 B u at rtol 1e-14 (an independent route:
+    adaptive Runge–Kutta on the per-point right-hand side) over the whole arc, for short to long steps."""
+    from gaitdyn.dynamics import load_model
+    from gaitdyn.stance.dop853 import dop853
+    from gaitdyn.stance.dynamics import StanceDynamics
+    from gaitdyn.stance.shooting import arc_profile, initial_angle
+
+    gm = load_model(model)
+    sd = StanceDynamics(gm)
+    th0 = initial_angle(step_length_m, gm.body.segment("leg").length_m)
+
+    def rhs(th, p, q):
+        a = sd.alpha(th, 0.0)
+        b = sd.alpha(th, 1.0) - a
+        return a + 2 * b * p, 2 * b * q
+
+    ref = dop853(rhs, th0, (0.0, 1.0), -th0, rtol=1e-14, atol=1e-16).dense
+    grid = np.linspace(th0, -th0, 301)
+    P0, Q0 = ref(grid)
+    prof = arc_profile(sd, th0)
+    P, Q = prof.P(grid)
+    assert np.max(np.abs(P - P0)) <= 1e-12 * np.max(np.abs(P0))
+    assert np.max(np.abs(Q - Q0)) <= 1e-12 * np.max(np.abs(Q0))
+    assert prof.u_critical == pytest.approx(max(float(np.max(-P0 / Q0)), 0.0), rel=1e-10, abs=1e-14)

@@ -8,8 +8,13 @@ Initial velocity, in two stages:
 1. Estimate, exactly for this model: α(θ, ω) is affine in ω² for both models (M(q) a + C(q, v) v + g(q) = τ with
    v = ω d, and the hip moment of the HAT is linear in the same terms), α = A(θ) + B(θ) ω², with A and B from
    Pinocchio ABA at ω = 0 and ω = 1. Then u = ω²/2 obeys the *linear* ODE du/dθ = A + 2 B u, so
-   u(θ) = P(θ) + Q(θ) u0 (P, Q integrated once over θ), the pendulum passes vertical iff u > 0 on the arc, and the
-   arc time is T(u0) = ∫ dθ / √(2 u(θ)) (Gauss–Legendre quadrature).
+   u(θ) = P(θ) + Q(θ) u0 with Q(θ) = exp ∫_θ0^θ 2B and P(θ) = Q(θ) ∫_θ0^θ A / Q, the pendulum passes vertical iff
+   u > 0 on the arc, and the arc time is T(u0) = ∫ dθ / √(2 u(θ)) (Gauss–Legendre quadrature). A and B are taken
+   at ``CHEB_NODES`` Chebyshev points of [−θ0, θ0] in one batched sweep (``StanceDynamics.terms_series`` at ω = 0
+   and 1), interpolated and integrated as Chebyshev series: smooth (trigonometric in θ), converged by 16 nodes, within
+   1e-12 of a DOP853 integration of the θ-ODE at rtol 1e-14 (``tests/stance/test_energy.py``). It replaced a DOP853
+   run at rtol 1e-11 with one ABA pair per right-hand side (89 in Python; 1.9e-10 off on the HAT): the dop853 step's
+   curves are unchanged to 1e-12 (golden outputs), its ABA calls 645 → 515 on the HAT natural step.
 2. Polish with the chosen integrator: a bracketed root-finder (``scipy.optimize.brentq``) on
    T_integrator(θ̇0) − 60/cadence, in a small bracket around the estimate (widened if needed), so the simulated
    arc itself ends at −θ0 at the step time, whatever the integrator's own error.
@@ -21,16 +26,27 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.polynomial import chebyshev
 from scipy.optimize import brentq
 
 from ..errors import InfeasibleGait
-from .dop853 import dop853
 from .dynamics import StanceDynamics
 from .integrators import Arc, integrate_arc
 
-__all__ = ["initial_angle", "ArcProfile", "arc_profile", "shoot"]
+__all__ = ["initial_angle", "ArcProfile", "arc_profile", "shoot", "CHEB_NODES"]
 
 _GL_X, _GL_W = np.polynomial.legendre.leggauss(64)
+#: Chebyshev points of [−θ0, θ0] at which A(θ), B(θ) are taken: the profile agrees with 64 nodes to 1e-15 relative
+#: (and within 5e-13 of a DOP853 run at rtol 1e-14: that run's own error) from 16 on, for step lengths 0.3–1.1 m
+#: on both models
+CHEB_NODES = 24
+_CX = np.cos(np.pi * (np.arange(CHEB_NODES) + 0.5) / CHEB_NODES)      # first-kind nodes on [−1, 1]
+#: values at _CX → Chebyshev coefficients (the DCT-II of interpolation at first-kind nodes)
+_CHEB_FIT = (2.0 / CHEB_NODES) * np.cos(np.pi * np.outer(np.arange(CHEB_NODES), np.arange(CHEB_NODES) + 0.5)
+                                        / CHEB_NODES)
+_CHEB_FIT[0] *= 0.5
+#: the fixed point sets (x = θ / θ0) every profile is evaluated at: its nodes, the u_critical grid, the quadrature
+_V_NODES, _V_GRID, _V_GL = (chebyshev.chebvander(x, CHEB_NODES) for x in (_CX, np.linspace(1.0, -1.0, 401), _GL_X))
 
 
 def initial_angle(step_length_m: float, leg_length_m: float) -> float:
@@ -50,6 +66,14 @@ class ArcProfile:
     P: object            # dense solution θ → (P, Q)
     u_critical: float    # smallest u0 for which the pendulum passes vertical and reaches −θ0
     nodes: tuple[np.ndarray, np.ndarray] | None = None   # (P, Q) at the quadrature nodes, evaluated once
+    series: np.ndarray | None = None     # Chebyshev coefficients in x = θ/θ0 of (log Q, P/Q), columns
+
+    def at(self, vander: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(P, Q) at the points of a Chebyshev–Vandermonde matrix in x = θ / θ0 (``chebvander(x, CHEB_NODES)``):
+        one matrix product instead of a Clenshaw recurrence, for point sets fixed in x."""
+        log_q, p_over_q = (vander @ self.series).T
+        q = np.exp(log_q)
+        return q * p_over_q, q
 
     def arc_time(self, u0: float) -> float:
         if self.nodes is None:
@@ -62,19 +86,26 @@ class ArcProfile:
 
 
 def arc_profile(sd: StanceDynamics, theta0: float) -> ArcProfile:
-    def ab(th):
-        a0 = sd.alpha(th, 0.0)
-        return a0, sd.alpha(th, 1.0) - a0
+    """u(θ) = P(θ) + Q(θ) u0 over θ0 ≥ θ ≥ −θ0 from Chebyshev series of A(θ) and B(θ) (module docstring, stage 1)."""
+    n = CHEB_NODES
+    th = theta0 * _CX
+    alpha = sd.terms_series(np.concatenate([th, th]), np.concatenate([np.zeros(n), np.ones(n)]))[0]
+    a, b = alpha[:n], alpha[n:] - alpha[:n]                     # α(θ, ω) = A(θ) + B(θ) ω²
+    # in x = θ / θ0: ∫ dθ = θ0 ∫ dx, and the lower bound θ0 is x = 1
+    c_log_q = chebyshev.chebint(_CHEB_FIT @ (2.0 * theta0 * b), lbnd=1.0)
+    c_p_over_q = chebyshev.chebint(_CHEB_FIT @ (theta0 * a / np.exp(_V_NODES @ c_log_q)), lbnd=1.0)
+    series = np.stack([c_log_q, c_p_over_q], axis=1)
 
-    def rhs(th, p, q):
-        a, b = ab(th)
-        return (a + 2 * b * p, 2 * b * q)
+    def dense(theta):
+        log_q, p_over_q = chebyshev.chebval(np.asarray(theta, dtype=float) / theta0, series)
+        q = np.exp(log_q)
+        return q * p_over_q, q
 
-    sol = dop853(rhs, theta0, (0.0, 1.0), -theta0, rtol=1e-11, atol=1e-13)     # scipy's DOP853, bit-equal
-    grid = np.linspace(theta0, -theta0, 401)
-    P, Q = sol.dense(grid)
-    u_crit = float(np.max(-P / Q))
-    return ArcProfile(theta0, sol.dense, max(u_crit, 0.0))
+    profile = ArcProfile(theta0, dense, 0.0, series=series)
+    P, Q = profile.at(_V_GRID)
+    profile.u_critical = max(float(np.max(-P / Q)), 0.0)
+    profile.nodes = profile.at(_V_GL)
+    return profile
 
 
 def _estimate(profile: ArcProfile, step_time_s: float) -> float:
