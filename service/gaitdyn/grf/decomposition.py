@@ -112,11 +112,12 @@ def _derivatives(t: np.ndarray, Q: np.ndarray, v, a, nv: int) -> tuple[np.ndarra
             raise InvalidInput(_wire("time_s"), "at least 4 samples are needed to differentiate q (or give v and a)")
         if np.any(np.diff(t) <= 0):
             raise InvalidInput(_wire("time_s"), "must be strictly increasing")
-    V = _matrix(v, n, nv, "v_rad_per_s") if v is not None else CubicSpline(t, Q, axis=0)(t, 1)
+    q_spline = CubicSpline(t, Q, axis=0) if v is None else None     # one spline of q for both v and a
+    V = _matrix(v, n, nv, "v_rad_per_s") if v is not None else q_spline(t, 1)
     if a is not None:
         A = _matrix(a, n, nv, "a_rad_per_s2")
     else:
-        A = CubicSpline(t, V, axis=0)(t, 1) if v is not None else CubicSpline(t, Q, axis=0)(t, 2)
+        A = CubicSpline(t, V, axis=0)(t, 1) if v is not None else q_spline(t, 2)
     how = ("given" if v is not None and a is not None else
            "v and a from a cubic spline of q" if v is None and a is None else
            "a from a cubic spline of v" if a is None else "v from a cubic spline of q")
