@@ -205,3 +205,38 @@ def test_a_million_frames_is_refused_before_ezc3d_reads(raw):
         parse_c3d(bytes(bad), "long.c3d")
     assert e.value.place == "TRIAL:ACTUAL_END_FIELD" and "999853 frames" in e.value.reason, str(e.value)
     assert "at most 200000" in e.value.expected
+
+
+def _prefixed(ref_data, tmp_path, prefix_of):
+    """The vendored trial with each point label renamed by ``prefix_of(i, label)`` (Nexus writes ``Subject:LASI``)."""
+    import ezc3d
+    c = ezc3d.c3d(str(ref_data / FOLDER / FILE))
+    labels = list(c["parameters"]["POINT"]["LABELS"]["value"])
+    c["parameters"]["POINT"]["LABELS"]["value"] = [prefix_of(i, lab) for i, lab in enumerate(labels)]
+    path = tmp_path / f"prefixed_{len(list(tmp_path.iterdir()))}.c3d"
+    c.write(str(path))
+    return path
+
+
+def test_subject_prefixed_labels_read_as_the_plain_ones(trial, ref_data, tmp_path):
+    """Vicon Nexus prefixes every point label with the subject's name (``Child:RHipAngles``): the same trial, the same
+    angles, moments, joint centres and markers."""
+    t = read_c3d(_prefixed(ref_data, tmp_path, lambda _i, lab: f"Child:{lab}"))
+    assert t.angles_deg.keys() == trial.angles_deg.keys() and t.markers_m.keys() == trial.markers_m.keys()
+    for k, a in trial.angles_deg.items():
+        np.testing.assert_array_equal(t.angles_deg[k], a)
+    for k, a in trial.moments_N_m_per_kg.items():
+        np.testing.assert_array_equal(t.moments_N_m_per_kg[k], a)
+    for side in ("right", "left"):
+        for j, a in trial.joint_centres_m[side].items():
+            np.testing.assert_array_equal(t.joint_centres_m[side][j], a)
+
+
+def test_two_subjects_in_one_file_are_refused_naming_them(ref_data, tmp_path):
+    import ezc3d
+    labels = list(ezc3d.c3d(str(ref_data / FOLDER / FILE))["parameters"]["POINT"]["LABELS"]["value"])
+    k = labels.index("RHipAngles")
+    path = _prefixed(ref_data, tmp_path, lambda i, lab: "Bob:RHipAngles" if i == k + 1 else f"Ann:{lab}")
+    with pytest.raises(FileFormatError) as e:
+        read_c3d(path)
+    assert e.value.place == "POINT:LABELS" and "Ann" in str(e.value) and "Bob" in str(e.value)

@@ -453,8 +453,25 @@ def _points(c, name: str, limits: ReadLimits) -> tuple[float, int, int, dict[str
         raise FileFormatError(name, "POINT:FRAMES", f"{n} frames", f"at most {limits.max_frames} frames")
     labels = [str(s).strip() for s in (_param(c, "POINT", "LABELS", []) or [])]
     labels += [str(s).strip() for s in (_param(c, "POINT", "LABELS2", []) or [])]
-    labels = labels[: pts.shape[1]]
+    labels = _without_subject_prefixes(labels[: pts.shape[1]], name)
     return rate, first, n, {lab: pts[:3, i, :].T.copy() for i, lab in enumerate(labels)}
+
+
+def _without_subject_prefixes(labels: list[str], name: str) -> list[str]:
+    """Point labels without the subject prefix Vicon Nexus writes (``Child:RHipAngles`` → ``RHipAngles``; the C3D
+    standard's ``SUBJECTS:LABEL_PREFIXES``). A name that two subjects both carry is refused: one subject per trial."""
+    out, seen = [], {}
+    for lab in labels:
+        prefix, sep, rest = lab.rpartition(":")
+        plain = rest.strip() if sep and rest.strip() else lab
+        if plain in seen and seen[plain] != prefix:
+            who = sorted({seen[plain] or "(no prefix)", prefix or "(no prefix)"})
+            raise FileFormatError(name, "POINT:LABELS", f"the labels of more than one subject ({', '.join(who)}: "
+                                  f"both have {plain!r})", "one subject's points per trial (export each subject "
+                                                            "to its own C3D)")
+        seen[plain] = prefix
+        out.append(plain)
+    return out
 
 
 def _point_signals(c, xyz: dict[str, np.ndarray], name: str,
