@@ -240,3 +240,21 @@ def test_two_subjects_in_one_file_are_refused_naming_them(ref_data, tmp_path):
     with pytest.raises(FileFormatError) as e:
         read_c3d(path)
     assert e.value.place == "POINT:LABELS" and "Ann" in str(e.value) and "Bob" in str(e.value)
+
+
+def test_dec_files_with_integer_points_are_sized_as_integers(raw):
+    """A DEC (processor 85) header's scale is a VAX F float, whose sign bit is bit 7 of its second byte: a positive
+    scale means 16-bit integer data, half the size of float data. The header check sizes the data section by it
+    (it assumed floats for every DEC file, refusing integer ones as truncated)."""
+    from gaitdyn.io.c3d import check_c3d_header
+    poff = (raw[0] - 1) * 512
+    w = struct.unpack("<10H", raw[2:22])
+    n_points, n_analog, first, last, data_block = w[0], w[1], w[2], w[3], w[7]
+    int_size = (data_block - 1) * 512 + (last - first + 1) * (4 * n_points + n_analog) * 2
+    dec = bytearray(raw[:int_size])
+    dec[poff + 3] = 85
+    dec[12:16] = bytes((0x80, 0x40, 0, 0))                  # VAX F +1.0: integer data
+    assert check_c3d_header(bytes(dec), "dec.c3d", ReadLimits())["frames"] == last - first + 1
+    dec[12:16] = bytes((0x80, 0xC0, 0, 0))                  # VAX F −1.0: float data, twice the size
+    with pytest.raises(FileFormatError, match="truncated"):
+        check_c3d_header(bytes(dec), "dec.c3d", ReadLimits())

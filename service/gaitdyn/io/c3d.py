@@ -273,7 +273,10 @@ def check_c3d_header(raw: bytes, name: str, limits: ReadLimits) -> dict:
     w = struct.unpack(endian + "10H", raw[2:22])
     n_points, n_analog_per_frame, first, last = w[0], w[1], w[2], w[3]
     data_block = struct.unpack(endian + "H", raw[16:18])[0]
-    scale = struct.unpack(endian + "f", raw[12:16])[0] if proc != 85 else -1.0
+    if proc == 85:      # DEC: a VAX F float, its sign in bit 7 of the second byte (all that is needed here)
+        scale = -1.0 if raw[13] & 0x80 else 1.0
+    else:
+        scale = struct.unpack(endian + "f", raw[12:16])[0]
     frames = last - first + 1
     if frames > limits.max_frames:
         raise FileFormatError(name, "header frames", f"{frames} frames", f"at most {limits.max_frames} frames")
