@@ -178,3 +178,34 @@ def test_stance_terms_series_equal_the_per_sample_route(name):
         np.testing.assert_allclose(g[i], pin.computeGeneralizedGravity(gm.model, data, q), rtol=1e-13, atol=1e-12)
         np.testing.assert_allclose(np.triu(M[i]), np.triu(Mi), rtol=1e-13, atol=1e-13)
         assert sd.alpha(th, om) == pytest.approx(alpha[i], rel=1e-13, abs=1e-13)   # the integrators' route
+
+
+def test_a_root_hinge_not_about_the_world_z_takes_the_per_sample_route():
+    """The planar-root twin maps the root's force in the plane: a root placement tilted out of it (even by 1e-8 rad)
+    must not take it, and then the series is the per-sample wrench again."""
+    import pinocchio as pin
+
+    from gaitdyn.dynamics import root_wrench_series
+    from gaitdyn.dynamics.grf import root_wrench_unchecked
+    from gaitdyn.dynamics.series import _planar_root_twin
+    gm = load_model("hat", Subject())
+    assert _planar_root_twin(gm.model) is not None
+    tilted = pin.Model(gm.model)
+    tilted.jointPlacements[1] = pin.SE3(pin.rpy.rpyToMatrix(1e-8, 0.0, 0.0), np.zeros(3))
+    assert _planar_root_twin(tilted) is None
+    q, v, a = _random_trajectory(gm, 9, 8)
+    s = root_wrench_series(tilted, q, v, a)
+    data = tilted.createData()
+    for i in range(len(q)):
+        w = root_wrench_unchecked(tilted, data, q[i], v[i], a[i])
+        assert np.array_equal(s.force_N[i], w.force_N) and s.moment_about_origin_N_m[i] == w.moment_about_origin_N_m
+
+
+def test_the_mass_matrix_and_bias_come_together():
+    from gaitdyn.errors import InvalidInput
+    gm = load_model("hat", Subject())
+    q, v, tau = _random_trajectory(gm, 5, 2)
+    with pytest.raises(InvalidInput, match="together"):
+        grf_by_cause_series(gm, q, v, tau, crba_upper=np.zeros((5, 2, 2)))
+    with pytest.raises(InvalidInput, match="together"):
+        grf_by_cause_series(gm, q, v, tau, bias=np.zeros((5, 2)))

@@ -317,23 +317,26 @@ def test_foot_geometry_on_the_wire_and_in_the_subject():
         assert r.status_code == 422 and r.json()["field"].endswith("right_foot.toe_from_ankle_m"), r.json()
 
 
-def test_smooth_transition_never_pulls_on_the_floor(ref_data):
+@pytest.mark.parametrize("fore_aft", ["virtual_pivot", "momentum"])
+def test_smooth_transition_never_pulls_on_the_floor(ref_data, fore_aft):
     """Ren's law gives the trailing foot's vertical force as a share of its load at the strike; where the whole body's
     vertical force falls below that share (a base path with a sharp heel-strike acceleration: Winter's trochanter at
     a 6 Hz base filter drops the total to 0.5 BW at his right strike), the leading foot would carry a negative force.
-    Every foot's force stays ≥ 0 and ≤ the total, the trailing foot carrying at most the whole of it."""
+    Every foot's force stays ≥ 0 and ≤ the total, the trailing foot carrying at most the whole of it, and an unloaded
+    foot carries no fore-aft force (the momentum law sets it apart from the vertical one)."""
     with open(ref_data / "winter_appendix_a_walking/table_a1_raw_marker_coordinates_cm.csv") as fh:
         rows = list(csv.DictReader(fh))
     frames = range(28, 98)
     hx = tuple(float(rows[f - 1]["hip_greater_trochanter_x_cm"]) / 100 for f in frames)
     hy = tuple(float(rows[f - 1]["hip_greater_trochanter_y_cm"]) / 100 for f in frames)
     kin = replace(winter_stride(), hip_x_m=hx, hip_y_m=hy)
-    m = specify_torque(WINTER, kin, events=WINTER_EVENTS, springs=False, base_cutoff_hz=6.0)
+    m = specify_torque(WINTER, kin, events=WINTER_EVENTS, springs=False, base_cutoff_hz=6.0, fore_aft=fore_aft)
     fy = {s: m.feet[s]["grf_y_N"] for s in ("right", "left")}
     total = fy["right"] + fy["left"]
     for s in ("right", "left"):
         assert np.all(fy[s] >= 0.0), (s, fy[s].min())
         assert np.all(fy[s] <= total + 1e-9)
+        assert np.all(m.feet[s]["grf_x_N"][fy[s] == 0.0] == 0.0), s
 
 
 def test_a_motion_that_needs_the_floor_to_pull_is_not_trusted():

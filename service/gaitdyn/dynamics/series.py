@@ -244,7 +244,8 @@ def _planar_root_twin(model: pin.Model) -> pin.Model | None:
         return hit[1]
     twin = None
     R = model.jointPlacements[1].rotation if model.njoints > 1 else None
-    if (R is not None and model.joints[1].shortname() == "JointModelRZ" and abs(R[2, 2] - 1.0) < 1e-15
+    about_z = R is not None and all(abs(R[i, j]) <= 1e-15 for i, j in ((0, 2), (1, 2), (2, 0), (2, 1)))
+    if (about_z and model.joints[1].shortname() == "JointModelRZ" and abs(R[2, 2] - 1.0) <= 1e-15
             and not np.any(np.asarray(model.armature))):
         twin = pin.Model()
         twin.gravity = model.gravity
@@ -338,7 +339,10 @@ def grf_by_cause_series(m, q, v, tau, *, crba_upper=None, bias=None, gravity=Non
     Q, V, TAU = _trajectory(model, q, v, tau, a_name="tau")
     n, nv = Q.shape[0], model.nv
     zero = np.zeros((n, nv))
-    if crba_upper is not None and bias is not None:
+    if (crba_upper is None) != (bias is None):
+        raise InvalidInput("crba_upper" if crba_upper is None else "bias",
+                           "give the mass matrix and the bias together (they must come from the same states), or neither")
+    if crba_upper is not None:
         M, NLE = np.array(crba_upper, dtype=float).reshape(n, nv, nv), np.array(bias, dtype=float).reshape(n, nv)
     else:
         M, G_rnea = mass_matrix_batch(model, Q)

@@ -461,8 +461,9 @@ def _points(c, name: str, limits: ReadLimits) -> tuple[float, int, int, dict[str
 
 
 def _without_subject_prefixes(labels: list[str], name: str) -> list[str]:
-    """Point labels without the subject prefix Vicon Nexus writes (``Child:RHipAngles`` → ``RHipAngles``; the C3D
-    standard's ``SUBJECTS:LABEL_PREFIXES``). A name that two subjects both carry is refused: one subject per trial."""
+    """Point labels without the subject prefix Vicon Nexus writes (``Child:RHipAngles`` → ``RHipAngles``, as the C3D
+    standard's ``SUBJECTS:LABEL_PREFIXES`` describe it): any text up to a label's last colon, whether or not that
+    parameter is present. A name that two subjects both carry is refused: one subject per trial."""
     out, seen = [], {}
     for lab in labels:
         prefix, sep, rest = lab.rpartition(":")

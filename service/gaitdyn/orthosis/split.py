@@ -130,11 +130,14 @@ def _single_support(ctx: SplitContext, out: dict, plan: dict) -> None:
     """The stance foot carries F; its COP by the chosen single-support law."""
     for side, sel in plan["ss"].items():
         out[side]["force"][sel] = ctx.F[sel]
-        np.maximum(out[side]["force"][:, 1], 0.0, out=out[side]["force"][:, 1])   # a foot cannot pull on the floor
         if ctx.single_support_cop == "moment_balance":
             out[side]["cop_x"][sel] = ctx.M_O[sel] / ctx.F[sel, 1]
         else:
             out[side]["cop_x"][sel] = plan["ss_cop"][side]
+        pull = sel & (ctx.F[:, 1] < 0.0)             # a foot cannot pull on the floor: no force, no COP there
+        if pull.any():
+            out[side]["force"][pull] = 0.0
+            out[side]["cop_x"][pull] = np.nan
 
 
 def _point_at_pivot(ctx: SplitContext, out: dict) -> None:
@@ -215,8 +218,11 @@ def smooth_transition(ctx: SplitContext) -> dict:
         # trailing foot carries all of it and the leading none (what cannot be balanced is the reported residual)
         fy_total = np.maximum(F[mask, 1], 0.0)
         ft = columns(X0[0] * fa, np.clip(X0[1] * fv, 0.0, fy_total))
+        fl = columns(F[mask, 0] - ft[:, 0], fy_total - ft[:, 1])
+        for f in (ft, fl):                           # an unloaded foot carries no fore-aft force either
+            f[f[:, 1] <= 0.0, 0] = 0.0
         out[trail]["force"][mask] = ft
-        out[lead]["force"][mask] = columns(F[mask, 0] - ft[:, 0], fy_total - ft[:, 1])
+        out[lead]["force"][mask] = fl
         out[trail]["cop_x"][mask] = cop_trail
         out[lead]["cop_x"][mask] = cop_lead
     _point_at_pivot(ctx, out)
