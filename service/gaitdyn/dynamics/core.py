@@ -22,6 +22,20 @@ __all__ = ["rnea", "aba", "mass_matrix", "bias_forces", "generalized_gravity", "
            "Workspace"]
 
 
+def per_model(cache: dict, model: pin.Model, build, bound: int = 256):
+    """``build()``'s value kept in ``cache`` for ``model`` (keyed by its id, the entry holding the model itself, so an
+    id reused by a later model cannot hit): gaitdyn's models are read-only once built. The cache is emptied when it
+    holds more than ``bound`` models."""
+    hit = cache.get(id(model))
+    if hit is not None and hit[0] is model:
+        return hit[1]
+    if len(cache) > bound:
+        cache.clear()
+    value = build()
+    cache[id(model)] = (model, value)
+    return value
+
+
 def _model(m) -> pin.Model:
     return m if isinstance(m, pin.Model) else m.model
 

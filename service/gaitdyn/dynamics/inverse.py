@@ -22,6 +22,7 @@ import pinocchio as pin
 from scipy.interpolate import CubicSpline
 
 from ..errors import InvalidInput, NumericalFailure
+from .core import per_model
 from .loading import GaitModel
 
 __all__ = ["floating_base_motion", "inverse_dynamics", "InverseDynamics", "segment_angle", "rnea_batch",
@@ -182,12 +183,7 @@ _NAMES: dict[int, tuple[pin.Model, tuple[str, ...]]] = {}
 
 def _joint_names(model: pin.Model) -> tuple[str, ...]:
     """The names of the joints after the floating root, kept per model (read-only once built)."""
-    hit = _NAMES.get(id(model))
-    if hit is None or hit[0] is not model:
-        if len(_NAMES) > 256:
-            _NAMES.clear()
-        hit = _NAMES[id(model)] = (model, tuple(model.names[j] for j in range(2, model.njoints)))
-    return hit[1]
+    return per_model(_NAMES, model, lambda: tuple(model.names[j] for j in range(2, model.njoints)))
 
 
 def _rnea_fext_per_frame(model: pin.Model, data: pin.Data, q, v, a, F_W: dict) -> np.ndarray:
@@ -217,12 +213,7 @@ def _thread_data(model: pin.Model) -> pin.Data:
     datas = getattr(_DATAS, "by_model", None)
     if datas is None:
         datas = _DATAS.by_model = {}
-    entry = datas.get(id(model))
-    if entry is None or entry[0] is not model:
-        if len(datas) > 64:
-            datas.clear()
-        entry = datas[id(model)] = (model, model.createData())
-    return entry[1]
+    return per_model(datas, model, model.createData, 64)
 
 
 _POOLS = threading.local()          # a pin.ModelPool (its own Data) per model and thread: never shared across threads
@@ -234,12 +225,7 @@ def _pool(model: pin.Model):
     pools = getattr(_POOLS, "by_model", None)
     if pools is None:
         pools = _POOLS.by_model = {}
-    entry = pools.get(id(model))
-    if entry is None or entry[0] is not model:
-        if len(pools) > 64:
-            pools.clear()
-        entry = pools[id(model)] = (model, pin.ModelPool(model, 1))
-    return entry[1]
+    return per_model(pools, model, lambda: pin.ModelPool(model, 1), 64)
 
 
 def _rows(model: pin.Model, out, n: int) -> np.ndarray:
@@ -292,14 +278,11 @@ _WEIGHTLESS: dict[int, tuple] = {}
 
 def _weightless(model: pin.Model) -> pin.Model:
     """A copy of ``model`` with zero gravity, kept per model (read-only once built)."""
-    hit = _WEIGHTLESS.get(id(model))
-    if hit is None or hit[0] is not model:
+    def build():
         copy = pin.Model(model)
         copy.gravity = pin.Motion.Zero()
-        if len(_WEIGHTLESS) > 64:
-            _WEIGHTLESS.clear()
-        hit = _WEIGHTLESS[id(model)] = (model, copy)
-    return hit[1]
+        return copy
+    return per_model(_WEIGHTLESS, model, build, 64)
 
 
 @dataclass(frozen=True)
@@ -323,20 +306,14 @@ _CHAINS: dict[int, tuple[pin.Model, tuple[PlanarJoint, ...] | None]] = {}
 def planar_chain(model: pin.Model) -> tuple[PlanarJoint, ...] | None:
     """The model's joints (index 1 …) as :class:`PlanarJoint`, or None when some joint or placement leaves the
     sagittal plane (a rotation not about z, or a joint type the planar kinematics does not know)."""
-    hit = _CHAINS.get(id(model))
-    if hit is not None and hit[0] is model:
-        return hit[1]
-    out = []
-    for i in range(1, model.njoints):
-        out.append(_planar_joint(model, i))
-        if out[-1] is None:
-            out = None
-            break
-    chain = None if out is None else tuple(out)
-    if len(_CHAINS) > 256:
-        _CHAINS.clear()
-    _CHAINS[id(model)] = (model, chain)
-    return chain
+    def build():
+        out = []
+        for i in range(1, model.njoints):
+            out.append(_planar_joint(model, i))
+            if out[-1] is None:
+                return None
+        return tuple(out)
+    return per_model(_CHAINS, model, build)
 
 
 def _planar_joint(model: pin.Model, i: int) -> PlanarJoint | None:

@@ -22,7 +22,7 @@ import numpy as np
 import pinocchio as pin
 
 from ..errors import InvalidInput, NumericalFailure
-from .core import _model, as_rows
+from .core import _model, as_rows, per_model
 from .inverse import (
     _planar_placements,
     mass_matrix_batch,
@@ -95,19 +95,14 @@ _BODIES: dict[int, tuple] = {}
 def _bodies(model: pin.Model) -> tuple:
     """(joint id, COM lever x, y, mass) of every body, the total mass, and the levers and masses as (nb, 1) columns;
     kept per model (read-only once built)."""
-    hit = _BODIES.get(id(model))
-    if hit is not None and hit[0] is model:
-        return hit[1]
-    rows = tuple((i, float(model.inertias[i].lever[0]), float(model.inertias[i].lever[1]), float(model.inertias[i].mass))
-                 for i in range(1, model.njoints))
-    cols = tuple(np.array([[r[k]] for r in rows]) for k in (1, 2, 3))       # lever x, lever y, mass: (nb, 1)
-    for arr in cols:
-        arr.flags.writeable = False
-    out = (rows, float(sum(r[3] for r in rows)), cols)
-    if len(_BODIES) > 256:
-        _BODIES.clear()
-    _BODIES[id(model)] = (model, out)
-    return out
+    def build():
+        rows = tuple((i, float(model.inertias[i].lever[0]), float(model.inertias[i].lever[1]),
+                      float(model.inertias[i].mass)) for i in range(1, model.njoints))
+        cols = tuple(np.array([[r[k]] for r in rows]) for k in (1, 2, 3))     # lever x, lever y, mass: (nb, 1)
+        for arr in cols:
+            arr.flags.writeable = False
+        return rows, float(sum(r[3] for r in rows)), cols
+    return per_model(_BODIES, model, build)
 
 
 _LAST_FRAMES = threading.local()      # (chain, shapes and bytes of q, v, a, stacked frames) of this thread's last call
@@ -239,23 +234,22 @@ def _planar_root_twin(model: pin.Model) -> pin.Model | None:
     joint at the same placement, every other joint, placement and inertia copied in order (so joint i is joint i);
     None for any other model (or one with armature, which RNEA adds and the twin would not carry). Kept per model
     (read-only once built)."""
-    hit = _TWINS.get(id(model))
-    if hit is not None and hit[0] is model:
-        return hit[1]
-    twin = None
+    return per_model(_TWINS, model, lambda: _build_twin(model))
+
+
+def _build_twin(model: pin.Model) -> pin.Model | None:
+    """The twin of :func:`_planar_root_twin`, or None."""
     R = model.jointPlacements[1].rotation if model.njoints > 1 else None
     about_z = R is not None and all(abs(R[i, j]) <= 1e-15 for i, j in ((0, 2), (1, 2), (2, 0), (2, 1)))
-    if (about_z and model.joints[1].shortname() == "JointModelRZ" and abs(R[2, 2] - 1.0) <= 1e-15
+    if not (about_z and model.joints[1].shortname() == "JointModelRZ" and abs(R[2, 2] - 1.0) <= 1e-15
             and not np.any(np.asarray(model.armature))):
-        twin = pin.Model()
-        twin.gravity = model.gravity
-        for i in range(1, model.njoints):
-            joint = pin.JointModelPlanar() if i == 1 else model.joints[i]
-            j = twin.addJoint(model.parents[i], joint, model.jointPlacements[i], model.names[i])
-            twin.appendBodyToJoint(j, model.inertias[i], pin.SE3.Identity())
-    if len(_TWINS) > 256:
-        _TWINS.clear()
-    _TWINS[id(model)] = (model, twin)
+        return None
+    twin = pin.Model()
+    twin.gravity = model.gravity
+    for i in range(1, model.njoints):
+        joint = pin.JointModelPlanar() if i == 1 else model.joints[i]
+        j = twin.addJoint(model.parents[i], joint, model.jointPlacements[i], model.names[i])
+        twin.appendBodyToJoint(j, model.inertias[i], pin.SE3.Identity())
     return twin
 
 
